@@ -1,0 +1,176 @@
+"""Loading a TOML deck into a validated, frozen :class:`Scenario`.
+
+Errors are collected into one :class:`DeckError` whose lines each name the dotted key
+and what is allowed, so that a user can fix a deck in one pass.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from ploughsim.deck.presets import load_preset, merge
+from ploughsim.deck.schema import Deck
+
+_PRESET_SECTIONS = {"plough": "ploughs", "soil": "soils"}
+
+
+class DeckError(ValueError):
+    """A deck was refused. ``problems`` holds one ``(dotted_key, message)`` per fault."""
+
+    def __init__(self, problems: list[tuple[str, str]]):
+        self.problems = problems
+        lines = [f"  {key}: {message}" for key, message in problems]
+        super().__init__("invalid deck:\n" + "\n".join(lines))
+
+
+def _resolve_presets(raw: dict[str, Any]) -> dict[str, Any]:
+    resolved = dict(raw)
+    for section, kind in _PRESET_SECTIONS.items():
+        keys = resolved.get(section)
+        if isinstance(keys, dict) and "preset" in keys:
+            name = keys["preset"]
+            try:
+                base = load_preset(kind, str(name))
+            except KeyError as error:
+                raise DeckError([(f"{section}.preset", str(error.args[0]))]) from None
+            resolved[section] = merge(base, keys)
+    return resolved
+
+
+def _reject_non_finite(value: Any, path: str, problems: list[tuple[str, str]]) -> None:
+    # TOML admits nan and inf; a physical input never is, and pydantic would let them by.
+    if isinstance(value, float) and not math.isfinite(value):
+        problems.append((path, f"must be a finite number, got {value}"))
+    elif isinstance(value, dict):
+        for key, item in value.items():
+            _reject_non_finite(item, f"{path}.{key}" if path else str(key), problems)
+    elif isinstance(value, list):
+        for index, item in enumerate(value):
+            _reject_non_finite(item, f"{path}[{index}]", problems)
+
+
+def _format_location(location: tuple[Any, ...]) -> str:
+    parts: list[str] = []
+    for item in location:
+        if isinstance(item, int):
+            parts.append(f"[{item}]")
+        elif item in ("sand_cathie_wintgens", "clay_undrained"):
+            continue  # discriminated-union tag, not a key the user wrote
+        else:
+            parts.append(("." if parts else "") + str(item))
+    return "".join(parts) or "(deck)"
+
+
+def validate_raw(raw: dict[str, Any]) -> Deck:
+    """Validate a raw deck mapping (presets not yet merged) and return the :class:`Deck`."""
+    resolved = _resolve_presets(raw)
+    problems: list[tuple[str, str]] = []
+    _reject_non_finite(resolved, "", problems)
+    if problems:
+        raise DeckError(problems)
+    try:
+        return Deck.model_validate(resolved)
+    except ValidationError as error:
+        for item in error.errors(include_url=False):
+            message = item["msg"].removeprefix("Value error, ")
+            if item["type"] == "extra_forbidden":
+                message = "unknown key (not part of the deck schema; see `ploughsim schema`)"
+            elif item["type"] == "union_tag_invalid":
+                message = (
+                    "unknown soil model; allowed: 'sand_cathie_wintgens', 'clay_undrained'"
+                )
+            location = _format_location(tuple(item["loc"]))
+            key, separator, rest = message.partition(": ")
+            if separator and "." in key and " " not in key:
+                # cross-field checks name their own key: "control.target_depth: ..."
+                location = key if location == "(deck)" else f"{location}.{key}"
+                message = rest
+            problems.append((location, message))
+        raise DeckError(problems) from None
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated scenario: the deck in SI units plus where it came from.
+
+    Attributes
+    ----------
+    deck
+        The validated, frozen deck.
+    source
+        Path of the TOML file, or ``None`` for a scenario made in code.
+    """
+
+    deck: Deck
+    source: Path | None = None
+    _canonical: str = field(default="", repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        canonical = json.dumps(self.deck.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
+        object.__setattr__(self, "_canonical", canonical)
+
+    @property
+    def canonical_json(self) -> str:
+        """The deck as canonical JSON (sorted keys, SI values): what the hash is taken of."""
+        return self._canonical
+
+    @property
+    def sha256(self) -> str:
+        """SHA-256 of :attr:`canonical_json`: identifies the scenario in results."""
+        return hashlib.sha256(self._canonical.encode()).hexdigest()
+
+    def with_changes(self, changes: dict[str, Any]) -> Scenario:
+        """Return a new scenario with dotted keys replaced, validated again.
+
+        Parameters
+        ----------
+        changes
+            Mapping such as ``{"control.target_depth": 1.5, "vessel.speed": "300 m/h"}``.
+            Values may carry units as in a deck.
+        """
+        data = copy.deepcopy(self.deck.model_dump(mode="python"))
+        for dotted, value in changes.items():
+            target = data
+            *parents, leaf = dotted.split(".")
+            for key in parents:
+                if not isinstance(target.get(key), dict):
+                    raise DeckError([(dotted, "no such section in the deck")])
+                target = target[key]
+            target[leaf] = value
+        for section in _PRESET_SECTIONS:
+            data[section].pop("preset", None)  # already merged; keep values as they are
+        return Scenario(validate_raw(data), self.source)
+
+    def output_directory(self) -> Path:
+        """Results folder from ``output.directory``, relative to the deck file."""
+        directory = Path(self.deck.output.directory)
+        if not directory.is_absolute() and self.source is not None:
+            directory = self.source.parent / directory
+        return directory
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a TOML deck.
+
+    Raises
+    ------
+    DeckError
+        If the file cannot be parsed or any key is wrong; the message names every key.
+    """
+    path = Path(path)
+    try:
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise DeckError([("(file)", f"no such deck file: {path}")]) from None
+    except tomllib.TOMLDecodeError as error:
+        raise DeckError([("(file)", f"not valid TOML: {error}")]) from None
+    return Scenario(validate_raw(raw), path.resolve())

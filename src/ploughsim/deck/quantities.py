@@ -1,0 +1,98 @@
+"""Annotated float types for deck fields: unit conversion plus an allowed range.
+
+Each type converts a bare SI number or a unit string with :func:`ploughsim.units.to_si`
+and then applies a pydantic range constraint, so an error names both the key (pydantic
+supplies the dotted location) and the allowed range.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from pydantic import AfterValidator, BeforeValidator, Field
+
+from ploughsim.units import to_si
+
+
+def _converter(dimension: str):
+    def convert(value: object) -> float:
+        return to_si(value, dimension)
+
+    return convert
+
+
+def quantity(dimension: str, **range_constraints: float):
+    """Return an ``Annotated[float, ...]`` deck type for a physical quantity.
+
+    Parameters
+    ----------
+    dimension
+        Key of :data:`ploughsim.units.SI_UNITS` the value is converted to.
+    **range_constraints
+        pydantic numeric constraints (``gt``, ``ge``, ``lt``, ``le``) in SI units.
+    """
+    return Annotated[float, BeforeValidator(_converter(dimension)), Field(**range_constraints)]
+
+
+def _vector3(value: object) -> tuple[float, float, float]:
+    if not isinstance(value, list | tuple) or len(value) != 3:
+        raise ValueError("expected a list of three lengths [x, y, z] in m (body frame)")
+    return tuple(to_si(component, "length") for component in value)  # type: ignore[return-value]
+
+
+def _positive_components(value: tuple[float, ...]) -> tuple[float, ...]:
+    if any(component <= 0.0 for component in value):
+        raise ValueError("every component must be greater than 0")
+    return value
+
+
+#: A point or offset in the body frame [m].
+Point = Annotated[tuple[float, float, float], BeforeValidator(_vector3)]
+
+
+def _inertia3(value: object) -> tuple[float, float, float]:
+    if not isinstance(value, list | tuple) or len(value) != 3:
+        raise ValueError("expected three principal moments of inertia [Ixx, Iyy, Izz] in kg m2")
+    return tuple(to_si(component, "inertia") for component in value)  # type: ignore[return-value]
+
+
+#: Principal moments of inertia about the centre of gravity [kg m^2], all > 0.
+Inertia = Annotated[
+    tuple[float, float, float], BeforeValidator(_inertia3), AfterValidator(_positive_components)
+]
+
+Length = quantity("length", gt=0.0)
+NonNegativeLength = quantity("length", ge=0.0)
+Mass = quantity("mass", gt=0.0)
+Force = quantity("force", gt=0.0)
+Velocity = quantity("velocity", gt=0.0)
+Stiffness = quantity("stiffness", gt=0.0)
+Damping = quantity("damping", ge=0.0)
+Density = quantity("density", gt=0.0)
+UnitWeight = quantity("unit_weight", gt=0.0, le=30000.0)
+Permeability = quantity("permeability", gt=0.0, le=1.0)
+Pressure = quantity("pressure", ge=0.0)
+Duration = quantity("time", gt=0.0)
+FrictionCoefficient = quantity("dimensionless", ge=0.0, le=2.0)
+Coefficient = quantity("dimensionless", ge=0.0)
+
+
+def angle(minimum_degrees: float, maximum_degrees: float):
+    """Return a deck type for an angle, stored in radians, allowed in the given range.
+
+    The range is stated in degrees in the error message because that is how engineers
+    write angles; bare numbers are radians (SI), strings such as ``"35 deg"`` are converted.
+    """
+    import math
+
+    low, high = math.radians(minimum_degrees), math.radians(maximum_degrees)
+
+    def check(value: float) -> float:
+        if not low <= value <= high:
+            raise ValueError(
+                f"must be between {minimum_degrees:g} deg and {maximum_degrees:g} deg "
+                f"({low:.4g} to {high:.4g} rad), got {math.degrees(value):.4g} deg"
+            )
+        return value
+
+    return Annotated[float, BeforeValidator(_converter("angle")), AfterValidator(check)]

@@ -1,0 +1,310 @@
+"""The scenario deck: pydantic models of every section, in SI units.
+
+Frames: world x along the nominal tow direction, y to port, z up. The plough body frame
+has its origin at the share tip (the lowest, foremost point of the cutting edge), x
+forward along the share base, z up; at zero pitch the share base is horizontal. Every
+point of the plough is given in that frame [m]. The starboard skid mirrors the port skid
+(y -> -y), as do the steering cylinders.
+
+Unknown keys are errors; every range is stated where it is checked. Values are SI after
+loading (angles in radians).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from ploughsim.deck.quantities import (
+    Coefficient,
+    Damping,
+    Density,
+    Duration,
+    Force,
+    FrictionCoefficient,
+    Inertia,
+    Length,
+    Mass,
+    NonNegativeLength,
+    Permeability,
+    Point,
+    Pressure,
+    Stiffness,
+    UnitWeight,
+    Velocity,
+    angle,
+    quantity,
+)
+
+
+class Section(BaseModel):
+    """Base of every deck section: frozen, unknown keys refused."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Body(Section):
+    """Plough body: beam, share and mouldboards, rigidly joined."""
+
+    mass: Mass = Field(description="mass in air [kg]")
+    centre_of_gravity: Point = Field(description="centre of gravity, body frame [m]")
+    inertia: Inertia = Field(description="principal moments of inertia about the CG [kg m2]")
+    tow_point: Point = Field(description="tow bridle apex, where the towline attaches [m]")
+
+
+class Share(Section):
+    """Share geometry used by the soil models and for the depth limits."""
+
+    width: Length = Field(description="share base width b0 [m]")
+    height: Length = Field(description="height of the share face: deepest cut possible [m]")
+    penetration_angle: angle(5.0, 85.0) = Field(  # type: ignore[valid-type]
+        description="rake angle a of the share face from horizontal [rad]"
+    )
+    base_length: Length = Field(description="share tip to heel along the base [m]")
+    side_angle: angle(10.0, 90.0) = Field(  # type: ignore[valid-type]
+        default=0.5235987755982988, description="trench side-wall angle from horizontal [rad]"
+    )
+
+
+class Heel(Section):
+    """Heel and share base bearing on the trench floor cut by the share tip."""
+
+    width: Length = Field(description="width over which the heel contact points are spread [m]")
+    contact_points: int = Field(ge=1, le=9, description="number of contact points (1: a point)")
+    contact_stiffness: Stiffness = Field(description="total normal penalty stiffness [N/m]")
+    contact_damping: Damping = Field(description="total normal damping [N s/m]")
+    friction_coefficient: FrictionCoefficient = Field(description="Coulomb coefficient [-]")
+
+
+class Skids(Section):
+    """Front skids on arms hinged to the steering frame, set by depth cylinders.
+
+    Positions are for the port skid; the starboard one mirrors it. Offsets marked
+    'relative to the hinge' are in body axes with the arm at its reference angle (the
+    angle at which it is drawn, arm rotation zero).
+    """
+
+    hinge: Point = Field(description="port skid-arm hinge, body frame [m]")
+    shoe: Point = Field(description="shoe contact centre relative to the hinge [m]")
+    shoe_length: Length = Field(description="length of the shoe along x [m]")
+    shoe_width: Length = Field(description="width of the shoe along y [m]")
+    shoe_contact_points: int = Field(ge=1, le=9, description="contact points per shoe")
+    arm_mass: Mass = Field(description="mass of one arm with its shoe [kg]")
+    arm_centre_of_gravity: Point = Field(description="arm CG relative to the hinge [m]")
+    arm_inertia: Inertia = Field(description="arm principal inertia about its CG [kg m2]")
+    cylinder_body_pin: Point = Field(description="depth-cylinder pin on the frame, rel. hinge")
+    cylinder_arm_pin: Point = Field(description="depth-cylinder pin on the arm, rel. hinge")
+    cylinder_stiffness: Stiffness = Field(description="hydraulic stiffness of a cylinder [N/m]")
+    cylinder_damping: Damping = Field(description="cylinder damping [N s/m]")
+    cylinder_minimum_length: Length = Field(description="closed length of the cylinder [m]")
+    cylinder_maximum_length: Length = Field(description="extended length of the cylinder [m]")
+    contact_stiffness: Stiffness = Field(description="normal stiffness of one shoe [N/m]")
+    contact_damping: Damping = Field(description="normal damping of one shoe [N s/m]")
+    friction_coefficient: FrictionCoefficient = Field(description="along the shoe [-]")
+    lateral_friction_coefficient: FrictionCoefficient = Field(description="across the shoe [-]")
+
+    @model_validator(mode="after")
+    def _cylinder_range(self) -> Skids:
+        if self.cylinder_maximum_length <= self.cylinder_minimum_length:
+            raise ValueError(
+                "cylinder_maximum_length must be greater than cylinder_minimum_length "
+                f"({self.cylinder_minimum_length:g} m)"
+            )
+        if self.hinge[1] <= 0.0:
+            raise ValueError("hinge y must be greater than 0 (the port skid; starboard mirrors)")
+        return self
+
+
+class Steering(Section):
+    """Steering frame carrying the skid hinges, yawing about a vertical pivot."""
+
+    pivot: Point = Field(description="vertical pivot axis position, body frame [m]")
+    frame_mass: Mass = Field(description="steering frame mass [kg]")
+    frame_centre_of_gravity: Point = Field(description="frame CG, body frame [m]")
+    frame_inertia: Inertia = Field(description="frame principal inertia about its CG [kg m2]")
+    cylinder_body_pin: Point = Field(description="port steering-cylinder pin on the body [m]")
+    cylinder_frame_pin: Point = Field(description="port steering-cylinder pin on the frame [m]")
+    cylinder_stiffness: Stiffness = Field(description="hydraulic stiffness [N/m]")
+    cylinder_damping: Damping = Field(description="damping [N s/m]")
+    maximum_angle: angle(0.0, 45.0) = Field(  # type: ignore[valid-type]
+        description="largest steering angle either way [rad]"
+    )
+
+
+class Plough(Section):
+    """The whole plough; ``preset`` names the data file the other keys override."""
+
+    preset: str | None = Field(default=None, description="name of a plough preset")
+    description: str = Field(default="", description="free text, from the preset")
+    sources: tuple[str, ...] = Field(default=(), description="where the numbers come from")
+    effective_density: Density = Field(
+        description="mass over displaced volume, for buoyancy (7850 for solid steel) [kg/m3]"
+    )
+    body: Body
+    share: Share
+    heel: Heel
+    skids: Skids
+    steering: Steering
+
+
+class SandCathieWintgens(Section):
+    r"""Calibrated sand model of the Cathie & Wintgens (2001) form.
+
+    :math:`F = G_s \gamma' D^3 + (1/F_{Darcy} + 1/F_{cap})^{-1}`; the friction term
+    :math:`\mu W` is not a soil input here: it arises from the skid and heel contacts.
+    """
+
+    model: Literal["sand_cathie_wintgens"] = "sand_cathie_wintgens"
+    preset: str | None = None
+    description: str = ""
+    sources: tuple[str, ...] = ()
+    submerged_unit_weight: UnitWeight = Field(description="buoyant unit weight gamma' [N/m3]")
+    dry_unit_weight: UnitWeight = Field(description="dry unit weight, used onshore [N/m3]")
+    static_coefficient: Coefficient = Field(description="G_s [-]")
+    rate_coefficient: Coefficient = Field(description="G_d [-]")
+    cavitation_coefficient: Coefficient = Field(description="G_cav [-]")
+    permeability: Permeability = Field(description="k [m/s]")
+    vertical_force_ratio: quantity("dimensionless", ge=-1.0, le=2.0) = Field(  # type: ignore[valid-type]
+        description="downward share force over horizontal share force [-]"
+    )
+    lateral_resistance_ratio: Coefficient = Field(
+        description="sideways share resistance over static forward resistance [-]"
+    )
+
+
+class ClayUndrained(Section):
+    r"""Undrained clay model: :math:`F = G_c s_u D^2 (1 + \lambda \log_{10}(V/V_{ref}))`."""
+
+    model: Literal["clay_undrained"] = "clay_undrained"
+    preset: str | None = None
+    description: str = ""
+    sources: tuple[str, ...] = ()
+    submerged_unit_weight: UnitWeight = Field(description="buoyant unit weight [N/m3]")
+    dry_unit_weight: UnitWeight = Field(description="bulk unit weight, used onshore [N/m3]")
+    undrained_shear_strength: quantity("pressure", gt=0.0, le=600e3) = Field(  # type: ignore[valid-type]
+        description="s_u [Pa]"
+    )
+    clay_coefficient: Coefficient = Field(description="G_c [-]")
+    rate_factor_per_log_cycle: quantity("dimensionless", ge=0.0, le=0.5) = Field(  # type: ignore[valid-type]
+        description="lambda, fractional rise of s_u per tenfold speed [-]"
+    )
+    reference_velocity: Velocity = Field(description="V_ref at which the rate factor is 1 [m/s]")
+    vertical_force_ratio: quantity("dimensionless", ge=-1.0, le=2.0) = Field(  # type: ignore[valid-type]
+        description="downward share force over horizontal share force [-]"
+    )
+    lateral_resistance_ratio: Coefficient = Field(description="sideways over forward [-]")
+
+
+Soil = Annotated[SandCathieWintgens | ClayUndrained, Field(discriminator="model")]
+
+
+class Seabed(Section):
+    """Seabed surface z = h(x, y): flat, or a plane sloping along and across the route."""
+
+    kind: Literal["flat", "slope"] = "flat"
+    water_depth: NonNegativeLength = Field(description="water depth; 0 means onshore, dry [m]")
+    water_density: Density = Field(default=1025.0, description="sea water density [kg/m3]")
+    longitudinal_slope: angle(-20.0, 20.0) = Field(  # type: ignore[valid-type]
+        default=0.0, description="rise of the bed along +x [rad] (kind = slope)"
+    )
+    transverse_slope: angle(-20.0, 20.0) = Field(  # type: ignore[valid-type]
+        default=0.0, description="rise of the bed along +y [rad] (kind = slope)"
+    )
+
+
+class Towline(Section):
+    """Towline between the plough bridle and the vessel tow point."""
+
+    kind: Literal["rigid", "elastic", "catenary"]
+    length: Length = Field(description="unstretched length [m]")
+    axial_stiffness: Force | None = Field(default=None, description="EA [N]")
+    damping: Damping = Field(default=0.0, description="axial damping [N s/m]")
+    submerged_weight_per_length: quantity("force_per_length", ge=0.0) = Field(  # type: ignore[valid-type]
+        default=0.0, description="w for the catenary [N/m]"
+    )
+    seabed_friction_coefficient: FrictionCoefficient = Field(default=0.0, description="[-]")
+
+    @model_validator(mode="after")
+    def _needs_stiffness(self) -> Towline:
+        if self.kind in ("elastic", "catenary") and self.axial_stiffness is None:
+            raise ValueError(f"axial_stiffness (EA, > 0 N) is required for kind = {self.kind!r}")
+        if self.kind == "catenary" and self.submerged_weight_per_length <= 0.0:
+            raise ValueError("submerged_weight_per_length must be greater than 0 N/m for a catenary")
+        return self
+
+
+class Vessel(Section):
+    """Tow vessel (or onshore winch/tractor): constant speed on a straight heading."""
+
+    speed: quantity("velocity", gt=0.0, le=1.0) = Field(  # type: ignore[valid-type]
+        description="tow speed, up to 1 m/s (3600 m/h) [m/s]"
+    )
+    tow_point_height: quantity("length", ge=0.0) = Field(  # type: ignore[valid-type]
+        description="height of the tow point above the seabed at the vessel [m]"
+    )
+
+
+class Control(Section):
+    """Commanded trench depth and steering angle."""
+
+    target_depth: Length = Field(description="share depth the depth cylinders are set for [m]")
+    steering_angle: angle(-45.0, 45.0) = Field(  # type: ignore[valid-type]
+        default=0.0, description="commanded steering-frame angle, port positive [rad]"
+    )
+
+
+class Solver(Section):
+    """Time integration settings (implicit generalised-alpha in Exudyn)."""
+
+    duration: Duration = Field(description="simulated time [s]")
+    time_step: quantity("time", gt=0.0, le=0.1) = Field(  # type: ignore[valid-type]
+        default=0.01, description="step, at most 0.1 s [s]"
+    )
+    spectral_radius: quantity("dimensionless", ge=0.0, le=1.0) = Field(  # type: ignore[valid-type]
+        default=0.8, description="generalised-alpha numerical damping rho_inf [-]"
+    )
+    newton_absolute_tolerance: quantity("force", gt=0.0) = Field(  # type: ignore[valid-type]
+        default=100.0, description="Newton residual tolerance [N]"
+    )
+    record_every: int = Field(default=1, ge=1, description="record one step in every N")
+
+
+class Output(Section):
+    """What to write."""
+
+    directory: str = Field(default="out", description="results folder, relative to the deck")
+    plots: bool = True
+
+
+class Deck(Section):
+    """A whole scenario, as loaded from TOML (presets merged, SI units)."""
+
+    title: str = ""
+    plough: Plough
+    soil: Soil
+    seabed: Seabed
+    towline: Towline
+    vessel: Vessel
+    control: Control
+    solver: Solver
+    output: Output = Output()
+
+    @model_validator(mode="after")
+    def _depth_within_share(self) -> Deck:
+        if self.control.target_depth >= self.plough.share.height:
+            raise ValueError(
+                f"control.target_depth: must be less than plough.share.height "
+                f"({self.plough.share.height:g} m), got {self.control.target_depth:g} m"
+            )
+        steer = self.plough.steering.maximum_angle
+        if abs(self.control.steering_angle) > steer:
+            raise ValueError(
+                f"control.steering_angle: must be within +/- plough.steering.maximum_angle "
+                f"({steer * 57.29577951308232:g} deg)"
+            )
+        if self.seabed.kind == "flat" and (
+            self.seabed.longitudinal_slope != 0.0 or self.seabed.transverse_slope != 0.0
+        ):
+            raise ValueError("seabed.kind: slopes must be 0 for kind = 'flat' (use kind = 'slope')")
+        return self

@@ -1,0 +1,101 @@
+r"""Point contact laws for skid shoes and the share heel.
+
+Normal law (penalty with damping, no adhesion):
+
+.. math:: N = \max\left(0,\; k\,\delta + c\,\dot\delta\right)\ \text{if}\ \delta > 0,\ \text{else}\ 0
+
+with penetration :math:`\delta` along the surface normal [m]. Tangential law
+(regularised, anisotropic Coulomb) in the contact's own axes (along and across the shoe):
+
+.. math:: \mathbf F_t = -N\,\frac{(\mu_\parallel v_\parallel,\ \mu_\perp v_\perp)}
+          {\sqrt{v_\parallel^2 + v_\perp^2 + v_\epsilon^2}}
+
+which tends to :math:`\mu N` opposite the slip once the slip speed is well above the
+regularisation speed :math:`v_\epsilon`, and to a stiff viscous law below it. The
+regularisation replaces stick-slip; at plough speeds (0.03-0.3 m/s) with
+:math:`v_\epsilon` = 5 mm/s the sliding force is within 0.2 % of :math:`\mu N`.
+
+References: Johnson, K. L. (1985) *Contact Mechanics*; the penalty method as used in
+multibody codes (e.g. Exudyn's contact elements, Gerstmayr 2023).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+#: Regularisation speed of the friction law [m/s].
+FRICTION_REGULARISATION_SPEED = 0.005
+
+
+@dataclass(frozen=True)
+class ContactResult:
+    """One contact point's forces and power terms (world frame)."""
+
+    normal_force: float  # N >= 0 [N]
+    force: tuple[float, float, float]  # total contact force on the body [N]
+    friction_force: tuple[float, float, float]  # tangential part [N]
+    friction_power: float  # friction force dot slip velocity (<= 0) [W]
+    damping_power: float  # normal damping force dot normal velocity, as dissipated (>= 0) [W]
+    stored_energy: float  # 0.5 k delta^2 when in contact [J]
+
+
+def point_contact(
+    penetration: float,
+    velocity: tuple[float, float, float],
+    normal: tuple[float, float, float],
+    along: tuple[float, float, float],
+    stiffness: float,
+    damping: float,
+    friction_along: float,
+    friction_across: float,
+) -> ContactResult:
+    """Penalty normal force and regularised Coulomb friction at one point.
+
+    Parameters
+    ----------
+    penetration
+        Depth of the point below the surface along the normal [m]; <= 0 means no contact.
+    velocity
+        World velocity of the body point [m/s] (the surface is at rest).
+    normal
+        Unit outward normal of the surface [-].
+    along
+        Unit vector of the shoe's long axis, tangent to the surface [-].
+    stiffness, damping
+        Normal penalty stiffness [N/m] and damping [N s/m].
+    friction_along, friction_across
+        Coulomb coefficients along and across the shoe [-].
+    """
+    if penetration <= 0.0:
+        return ContactResult(0.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0, 0.0, 0.0)
+    vn = sum(v * n for v, n in zip(velocity, normal, strict=True))
+    # Damping acts on the approach speed (-vn); the sum is clipped so the bed never pulls.
+    elastic = stiffness * penetration
+    normal_force = max(0.0, elastic - damping * vn)
+    damping_force = normal_force - elastic
+    slip = [v - vn * n for v, n in zip(velocity, normal, strict=True)]
+    across = (
+        normal[1] * along[2] - normal[2] * along[1],
+        normal[2] * along[0] - normal[0] * along[2],
+        normal[0] * along[1] - normal[1] * along[0],
+    )
+    slip_along = sum(s * a for s, a in zip(slip, along, strict=True))
+    slip_across = sum(s * a for s, a in zip(slip, across, strict=True))
+    scale = normal_force / math.sqrt(
+        slip_along**2 + slip_across**2 + FRICTION_REGULARISATION_SPEED**2
+    )
+    friction = tuple(
+        -scale * (friction_along * slip_along * a + friction_across * slip_across * c)
+        for a, c in zip(along, across, strict=True)
+    )
+    force = tuple(f + normal_force * n for f, n in zip(friction, normal, strict=True))
+    friction_power = sum(f * s for f, s in zip(friction, slip, strict=True))
+    return ContactResult(
+        normal_force=normal_force,
+        force=force,  # type: ignore[arg-type]
+        friction_force=friction,  # type: ignore[arg-type]
+        friction_power=friction_power,
+        damping_power=-damping_force * vn,
+        stored_energy=0.5 * stiffness * penetration**2,
+    )

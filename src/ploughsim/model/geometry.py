@@ -1,0 +1,197 @@
+"""Engine-free description of the plough mechanism and its kinematics.
+
+Four rigid bodies form a tree: the plough **body** (origin at the share tip), the
+**steering frame** (yaws about a vertical pivot on the body), and two **skid arms**
+(each rotates about a hinge on the frame, axis along body y). A configuration is the
+vector of nine generalised coordinates
+
+    q = [x, y, z, roll, pitch, yaw, steering_angle, arm_angle_port, arm_angle_starboard]
+
+where (x, y, z) is the share tip in the world [m], the attitude follows
+:mod:`ploughsim.model.rotations`, the steering angle is the frame's yaw relative to the
+body (port positive) and an arm angle is the arm's rotation about body +y from the pose
+in which the deck draws it (positive swings the shoe down and back) [rad].
+
+Both the steady-state solver and the multibody engine adapter build on this module, so
+the two see the same points and the same masses.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ploughsim.deck.schema import Deck
+from ploughsim.model.rotations import rotation_from_attitude, rotation_y, rotation_z
+
+STANDARD_GRAVITY = 9.80665  # [m/s2]
+SIDES = ("port", "starboard")
+_MIRROR = np.array([1.0, -1.0, 1.0])
+
+
+@dataclass(frozen=True)
+class RigidBodyData:
+    """Mass properties of one body.
+
+    Attributes
+    ----------
+    mass : float
+        Mass in air [kg].
+    centre_of_gravity : ndarray
+        CG in the body's own local frame, relative to its reference point [m].
+    inertia : ndarray
+        3 x 3 inertia tensor about the CG in the local frame [kg m2].
+    submerged_weight : float
+        Weight minus buoyancy, (m - rho_w m / rho_eff) g [N]; buoyancy is assumed to act
+        at the CG (centre of buoyancy and gravity coincide).
+    """
+
+    mass: float
+    centre_of_gravity: np.ndarray
+    inertia: np.ndarray
+    submerged_weight: float
+
+
+@dataclass(frozen=True)
+class MechanismGeometry:
+    """All points (local frames) and mass properties of the plough, from a deck.
+
+    Local frames: the body's is the body frame at the share tip; the steering frame's is
+    at the pivot with body axes (at zero steering); an arm's is at its hinge with body
+    axes at zero arm angle. Lists indexed by side hold [port, starboard].
+    """
+
+    body: RigidBodyData
+    frame: RigidBodyData
+    arms: tuple[RigidBodyData, RigidBodyData]
+    tow_point: np.ndarray
+    pivot: np.ndarray
+    hinges: tuple[np.ndarray, np.ndarray]  # in the frame's local frame (relative to pivot)
+    shoe_points: tuple[np.ndarray, np.ndarray]  # (n, 3) per arm, arm local
+    shoe_centres: tuple[np.ndarray, np.ndarray]
+    heel_points: np.ndarray  # (n, 3) body local
+    depth_cylinder_frame_pins: tuple[np.ndarray, np.ndarray]  # frame local
+    depth_cylinder_arm_pins: tuple[np.ndarray, np.ndarray]  # arm local
+    steering_cylinder_body_pins: tuple[np.ndarray, np.ndarray]  # body local
+    steering_cylinder_frame_pins: tuple[np.ndarray, np.ndarray]  # frame local
+    share_penetration_angle: float
+
+    @classmethod
+    def from_deck(cls, deck: Deck) -> MechanismGeometry:
+        """Build the geometry from a validated deck."""
+        plough = deck.plough
+        water = deck.seabed.water_density if deck.seabed.water_depth > 0.0 else 0.0
+        buoyancy_factor = 1.0 - water / plough.effective_density
+
+        def rigid(mass, cg, principal) -> RigidBodyData:
+            return RigidBodyData(
+                mass=mass,
+                centre_of_gravity=np.asarray(cg, float),
+                inertia=np.diag(principal),
+                submerged_weight=mass * STANDARD_GRAVITY * buoyancy_factor,
+            )
+
+        pivot = np.asarray(plough.steering.pivot, float)
+        skids = plough.skids
+        hinge_port = np.asarray(skids.hinge, float)
+        mirror = (np.ones(3), _MIRROR)
+
+        def along_shoe(centre: np.ndarray, count: int, length: float) -> np.ndarray:
+            if count == 1:
+                return centre[None, :]
+            offsets = np.linspace(-0.5 * length, 0.5 * length, count)
+            return centre[None, :] + offsets[:, None] * np.array([1.0, 0.0, 0.0])
+
+        shoe = np.asarray(skids.shoe, float)
+        heel = plough.heel
+        heel_x = -plough.share.base_length
+        if heel.contact_points == 1:
+            heel_points = np.array([[heel_x, 0.0, 0.0]])
+        else:
+            ys = np.linspace(-0.5 * heel.width, 0.5 * heel.width, heel.contact_points)
+            heel_points = np.array([[heel_x, y, 0.0] for y in ys])
+        arm = rigid(skids.arm_mass, skids.arm_centre_of_gravity, skids.arm_inertia)
+        arm_starboard = RigidBodyData(
+            arm.mass, arm.centre_of_gravity * _MIRROR, arm.inertia, arm.submerged_weight
+        )
+        steering = plough.steering
+        return cls(
+            body=rigid(plough.body.mass, plough.body.centre_of_gravity, plough.body.inertia),
+            frame=rigid(
+                steering.frame_mass,
+                np.asarray(steering.frame_centre_of_gravity) - pivot,
+                steering.frame_inertia,
+            ),
+            arms=(arm, arm_starboard),
+            tow_point=np.asarray(plough.body.tow_point, float),
+            pivot=pivot,
+            hinges=tuple((hinge_port - pivot) * m for m in mirror),
+            shoe_points=tuple(
+                along_shoe(shoe * m, skids.shoe_contact_points, skids.shoe_length) for m in mirror
+            ),
+            shoe_centres=tuple(shoe * m for m in mirror),
+            heel_points=heel_points,
+            depth_cylinder_frame_pins=tuple(
+                (hinge_port + np.asarray(skids.cylinder_body_pin) - pivot) * m for m in mirror
+            ),
+            depth_cylinder_arm_pins=tuple(np.asarray(skids.cylinder_arm_pin) * m for m in mirror),
+            steering_cylinder_body_pins=tuple(
+                np.asarray(steering.cylinder_body_pin) * m for m in mirror
+            ),
+            steering_cylinder_frame_pins=tuple(
+                (np.asarray(steering.cylinder_frame_pin) - pivot) * m for m in mirror
+            ),
+            share_penetration_angle=plough.share.penetration_angle,
+        )
+
+    @property
+    def total_submerged_weight(self) -> float:
+        """Submerged weight of the whole plough [N]."""
+        return sum(b.submerged_weight for b in (self.body, self.frame, *self.arms))
+
+
+@dataclass(frozen=True)
+class Pose:
+    """World position of a body's reference point and its body-to-world rotation."""
+
+    position: np.ndarray
+    rotation: np.ndarray
+
+    def point(self, local: np.ndarray) -> np.ndarray:
+        """World position of a local point (or an (n, 3) array of points) [m]."""
+        return self.position + np.asarray(local) @ self.rotation.T
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """Poses of all four bodies for one set of generalised coordinates."""
+
+    body: Pose
+    frame: Pose
+    arms: tuple[Pose, Pose]
+
+
+def configuration(geometry: MechanismGeometry, q: np.ndarray) -> Configuration:
+    """Forward kinematics: the pose of every body for generalised coordinates ``q``."""
+    rotation_body = rotation_from_attitude(q[3], q[4], q[5])
+    body = Pose(np.asarray(q[:3], float), rotation_body)
+    rotation_frame = rotation_body @ rotation_z(q[6])
+    frame = Pose(body.point(geometry.pivot), rotation_frame)
+    arms = tuple(
+        Pose(frame.point(geometry.hinges[side]), rotation_frame @ rotation_y(q[7 + side]))
+        for side in range(2)
+    )
+    return Configuration(body, frame, arms)  # type: ignore[arg-type]
+
+
+def depth_cylinder_length(geometry: MechanismGeometry, side: int, arm_angle: float) -> float:
+    """Pin-to-pin length of a depth cylinder at an arm angle [m] (frame-relative)."""
+    arm_pin = geometry.hinges[side] + rotation_y(arm_angle) @ geometry.depth_cylinder_arm_pins[side]
+    return float(np.linalg.norm(geometry.depth_cylinder_frame_pins[side] - arm_pin))
+
+
+def steering_cylinder_length(geometry: MechanismGeometry, side: int, steering_angle: float) -> float:
+    """Pin-to-pin length of a steering cylinder at a steering angle [m] (body-relative)."""
+    frame_pin = geometry.pivot + rotation_z(steering_angle) @ geometry.steering_cylinder_frame_pins[side]
+    return float(np.linalg.norm(frame_pin - geometry.steering_cylinder_body_pins[side]))

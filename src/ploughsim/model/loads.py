@@ -1,0 +1,174 @@
+"""All loads on the four plough bodies for one state, with their named parts.
+
+Used by the steady-state solver (to form generalised forces) and by the engine
+adapter's recorder (to report forces and to audit energy), so both use one set of laws.
+Bodies are indexed ``BODY, FRAME, ARM_PORT, ARM_STARBOARD``; each load is a force at the
+body's reference point plus a torque about it, in world axes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ploughsim.model.assembly import PloughModel
+from ploughsim.model.geometry import Configuration, Pose
+
+BODY, FRAME, ARM_PORT, ARM_STARBOARD = range(4)
+
+
+@dataclass(frozen=True)
+class BodyMotion:
+    """Velocity of a body's reference point and its angular velocity (world) [m/s, rad/s]."""
+
+    velocity: np.ndarray
+    angular_velocity: np.ndarray
+
+    def of_point(self, arm: np.ndarray) -> np.ndarray:
+        return self.velocity + np.cross(self.angular_velocity, arm)
+
+
+@dataclass
+class LoadSet:
+    """Resultant force and torque on every body, and named scalar and vector outputs."""
+
+    force: np.ndarray = field(default_factory=lambda: np.zeros((4, 3)))
+    torque: np.ndarray = field(default_factory=lambda: np.zeros((4, 3)))
+    parts: dict[str, object] = field(default_factory=dict)
+
+    def add(self, body: int, pose: Pose, point: np.ndarray, force: np.ndarray) -> None:
+        """Add a world force acting at world ``point`` on ``body``."""
+        self.force[body] += force
+        self.torque[body] += np.cross(point - pose.position, force)
+
+
+def _poses(configuration: Configuration) -> list[Pose]:
+    return [configuration.body, configuration.frame, *configuration.arms]
+
+
+def _pin_force(
+    loads: LoadSet,
+    poses: list[Pose],
+    motions: list[BodyMotion],
+    first: tuple[int, np.ndarray],
+    second: tuple[int, np.ndarray],
+    thrust_law: Callable[[float, float], float],
+) -> tuple[float, float, float]:
+    """Apply a two-pin actuator's force; returns (thrust, length, rate)."""
+    (body_a, local_a), (body_b, local_b) = first, second
+    arm_a = poses[body_a].rotation @ local_a
+    arm_b = poses[body_b].rotation @ local_b
+    point_a, point_b = poses[body_a].position + arm_a, poses[body_b].position + arm_b
+    chord = point_b - point_a
+    length = float(np.linalg.norm(chord))
+    unit = chord / length
+    rate = float(np.dot(unit, motions[body_b].of_point(arm_b) - motions[body_a].of_point(arm_a)))
+    thrust = thrust_law(length, rate)
+    loads.add(body_a, poses[body_a], point_a, -thrust * unit)
+    loads.add(body_b, poses[body_b], point_b, thrust * unit)
+    return thrust, length, rate
+
+
+def evaluate_loads(
+    model: PloughModel,
+    configuration: Configuration,
+    motions: list[BodyMotion],
+    floor: Callable[[float, float], float],
+    depth_cylinder_commands: tuple[float, float],
+    vessel_position: np.ndarray,
+    vessel_velocity: np.ndarray,
+) -> LoadSet:
+    """Loads on all bodies (contacts, share, weight, cylinders, towline) and their parts.
+
+    Parts include per-side lists ``skid_normal_force``, ``skid_friction_force``,
+    ``depth_cylinder_force`` (thrust), ``depth_cylinder_length``, ``steering_cylinder_force``,
+    the share terms, ``heel_normal_force``, ``tow_force`` (vector on the plough) and the
+    power and stored-energy terms of the energy audit.
+    """
+    geometry = model.geometry
+    poses = _poses(configuration)
+    loads = LoadSet()
+    parts = loads.parts
+    friction_power = damping_power = elastic_energy = 0.0
+
+    for body, data in enumerate((geometry.body, geometry.frame, *geometry.arms)):
+        pose = poses[body]
+        loads.add(body, pose, pose.point(data.centre_of_gravity), np.array([0, 0, -data.submerged_weight]))
+
+    for side, arm in enumerate((ARM_PORT, ARM_STARBOARD)):
+        shoe = model.shoes[side].evaluate(
+            poses[arm].position, poses[arm].rotation, motions[arm].velocity, motions[arm].angular_velocity
+        )
+        loads.force[arm] += shoe.force
+        loads.torque[arm] += shoe.torque
+        parts.setdefault("skid_normal_force", []).append(shoe.parts["normal_force"])
+        parts.setdefault("skid_friction_force", []).append(shoe.parts["friction_force"])
+        friction_power += shoe.parts["friction_power"]
+        damping_power += shoe.parts["damping_power"]
+        elastic_energy += shoe.parts["stored_energy"]
+
+    body_pose = poses[BODY]
+    soil = model.heel_and_share.evaluate(
+        body_pose.position, body_pose.rotation, motions[BODY].velocity, motions[BODY].angular_velocity, floor
+    )
+    loads.force[BODY] += soil.force
+    loads.torque[BODY] += soil.torque
+    for key in ("share_depth", "soil_force_static", "soil_force_rate", "share_vertical_force", "soil_power"):
+        parts[key] = soil.parts[key]
+    parts["heel_normal_force"] = soil.parts["normal_force"]
+    parts["heel_friction_force"] = soil.parts["friction_force"]
+    friction_power += soil.parts["friction_power"]
+    damping_power += soil.parts["damping_power"]
+    elastic_energy += soil.parts["stored_energy"]
+
+    cylinder = model.depth_cylinder
+    for side, arm in enumerate((ARM_PORT, ARM_STARBOARD)):
+        command = depth_cylinder_commands[side]
+        thrust, length, rate = _pin_force(
+            loads,
+            poses,
+            motions,
+            (FRAME, geometry.depth_cylinder_frame_pins[side]),
+            (arm, geometry.depth_cylinder_arm_pins[side]),
+            lambda length, rate, command=command: cylinder.thrust(length, rate, command),
+        )
+        parts.setdefault("depth_cylinder_force", []).append(thrust)
+        parts.setdefault("depth_cylinder_length", []).append(length)
+        damping_power += cylinder.damping * rate**2
+        elastic_energy += 0.5 * cylinder.stiffness * (length - command) ** 2
+
+    steering = model.steering_cylinder
+    for side, command in enumerate(model.steering_cylinder_commanded_lengths()):
+        thrust, length, rate = _pin_force(
+            loads,
+            poses,
+            motions,
+            (BODY, geometry.steering_cylinder_body_pins[side]),
+            (FRAME, geometry.steering_cylinder_frame_pins[side]),
+            lambda length, rate, command=command: steering.thrust(length, rate, command),
+        )
+        parts.setdefault("steering_cylinder_force", []).append(thrust)
+        damping_power += steering.damping * rate**2
+        elastic_energy += 0.5 * steering.stiffness * (length - command) ** 2
+
+    bridle_arm = body_pose.rotation @ geometry.tow_point
+    bridle = body_pose.position + bridle_arm
+    bridle_velocity = motions[BODY].of_point(bridle_arm)
+    if hasattr(model.towline, "tension"):
+        tow = model.towline.force_on_plough(bridle, bridle_velocity, vessel_position, vessel_velocity)
+        tow_vessel = np.linalg.norm(tow)
+        elastic_energy += model.towline.stored_energy(bridle, vessel_position)
+    else:
+        tow = model.towline.force_on_plough(bridle, vessel_position)
+        tow_vessel = float(np.linalg.norm(model.towline.force_on_vessel(bridle, vessel_position)))
+    loads.add(BODY, body_pose, bridle, tow)
+    parts["tow_force_vector"] = tow
+    parts["tow_force_vessel"] = tow_vessel
+    parts["bridle_position"] = bridle
+    parts["towline_power"] = float(np.dot(tow, bridle_velocity))
+    parts["friction_power"] = friction_power
+    parts["damping_power"] = damping_power
+    parts["elastic_energy"] = elastic_energy
+    return loads

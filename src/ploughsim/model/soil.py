@@ -1,0 +1,146 @@
+r"""Share soil resistance models, pluggable by name, with their terms kept apart.
+
+Every model maps (share depth D, forward speed V, environment) to the forward
+resistance split into a static and a rate term, a vertical force (downward positive)
+and a coefficient for sideways resistance. The skid/body friction term of the lumped
+tow-force formulas (:math:`\mu W`) is *not* computed here: in the multibody model it
+arises from the skid and heel contacts (see :mod:`ploughsim.model.contact`).
+
+Models
+------
+``sand_cathie_wintgens``
+    Form of Cathie & Wintgens (2001, OTC 13143), as recorded in
+    ``shared/reference/towforce-notes.md`` section 1.3 [K: recalled, coefficients not
+    published there]:
+
+    .. math:: F_s = G_s\,\gamma' D^3, \qquad
+              F_d = \left(F_{Darcy}^{-1} + F_{cap}^{-1}\right)^{-1},\quad
+              F_{Darcy} = G_d\,\gamma_w \frac{V}{k} D^3,\quad
+              F_{cap} = G_{cav}\,\gamma_w (z_w + 10.3)\,D^2
+
+    The harmonic blend with a cavitation cap is the notes' proposal (section 1.4 [D],
+    after Miedema's cavitation limit and Coyne & Lewis 1999). Onshore (dry soil) the
+    rate term is zero and :math:`\gamma'` is replaced by the dry unit weight.
+``clay_undrained``
+    :math:`F = G_c\,s_u D^2\,[1 + \lambda \log_{10}(\max(V, V_{ref})/V_{ref})]`
+    (towforce-notes 1.5 [K]); no drainage rate term, the strain-rate factor is the
+    only speed effect ("mostly independent of speed", OES [V]).
+
+Validity: steady ploughing, speeds below about 1 m/s (soil inertia negligible,
+towforce-notes 1.2), depth below the share height. Coefficients are user inputs; the
+shipped presets say which are assumed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ploughsim.deck.schema import ClayUndrained, SandCathieWintgens
+
+#: Unit weight of sea water [N/m3] (1025 kg/m3 x 9.80665 m/s2).
+WATER_UNIT_WEIGHT = 1025.0 * 9.80665
+#: Atmospheric pressure head used in the cavitation limit [m of water].
+ATMOSPHERIC_HEAD = 10.3
+
+
+@dataclass(frozen=True)
+class ShareResistance:
+    """Share soil force terms for one instant [N]; all >= 0 except ``vertical``."""
+
+    static: float
+    rate: float
+    vertical: float  # downward on the share (self-penetrating when > 0)
+    lateral_coefficient: float  # sideways resistance per unit sideways slip fraction
+
+    @property
+    def forward(self) -> float:
+        """Total resistance against forward motion, static plus rate [N]."""
+        return self.static + self.rate
+
+
+@dataclass(frozen=True)
+class SandCathieWintgensModel:
+    """Calibrated sand model of the Cathie & Wintgens form (see module docstring)."""
+
+    unit_weight: float  # gamma' offshore, dry unit weight onshore [N/m3]
+    static_coefficient: float
+    rate_coefficient: float
+    cavitation_coefficient: float
+    permeability: float  # [m/s]
+    water_depth: float  # [m]; 0 onshore, which switches the rate term off
+    vertical_force_ratio: float
+    lateral_resistance_ratio: float
+
+    def resistance(self, depth: float, speed: float) -> ShareResistance:
+        """Share resistance at share depth ``depth`` [m] and forward speed ``speed`` [m/s]."""
+        if depth <= 0.0:
+            return ShareResistance(0.0, 0.0, 0.0, 0.0)
+        static = self.static_coefficient * self.unit_weight * depth**3
+        rate = 0.0
+        speed = max(speed, 0.0)  # suction needs dilation, which needs forward shearing
+        if self.water_depth > 0.0 and self.rate_coefficient > 0.0 and speed > 0.0:
+            darcy = self.rate_coefficient * WATER_UNIT_WEIGHT * speed / self.permeability * depth**3
+            cap = (
+                self.cavitation_coefficient
+                * WATER_UNIT_WEIGHT
+                * (self.water_depth + ATMOSPHERIC_HEAD)
+                * depth**2
+            )
+            rate = darcy * cap / (darcy + cap) if cap > 0.0 else darcy
+        forward = static + rate
+        return ShareResistance(
+            static, rate, self.vertical_force_ratio * forward, self.lateral_resistance_ratio * static
+        )
+
+
+@dataclass(frozen=True)
+class ClayUndrainedModel:
+    """Undrained clay model (see module docstring)."""
+
+    undrained_shear_strength: float  # [Pa]
+    clay_coefficient: float
+    rate_factor_per_log_cycle: float
+    reference_velocity: float  # [m/s]
+    vertical_force_ratio: float
+    lateral_resistance_ratio: float
+
+    def resistance(self, depth: float, speed: float) -> ShareResistance:
+        """Share resistance at share depth ``depth`` [m] and forward speed ``speed`` [m/s]."""
+        if depth <= 0.0:
+            return ShareResistance(0.0, 0.0, 0.0, 0.0)
+        static = self.clay_coefficient * self.undrained_shear_strength * depth**2
+        ratio = max(speed, self.reference_velocity) / self.reference_velocity
+        rate = static * self.rate_factor_per_log_cycle * math.log10(ratio)
+        forward = static + rate
+        return ShareResistance(
+            static, rate, self.vertical_force_ratio * forward, self.lateral_resistance_ratio * static
+        )
+
+
+SoilModel = SandCathieWintgensModel | ClayUndrainedModel
+
+
+def soil_model_from_deck(soil: SandCathieWintgens | ClayUndrained, water_depth: float) -> SoilModel:
+    """Instantiate the named soil model with the environment it works in."""
+    submerged = water_depth > 0.0
+    unit_weight = soil.submerged_unit_weight if submerged else soil.dry_unit_weight
+    if isinstance(soil, SandCathieWintgens):
+        return SandCathieWintgensModel(
+            unit_weight=unit_weight,
+            static_coefficient=soil.static_coefficient,
+            rate_coefficient=soil.rate_coefficient,
+            cavitation_coefficient=soil.cavitation_coefficient,
+            permeability=soil.permeability,
+            water_depth=water_depth,
+            vertical_force_ratio=soil.vertical_force_ratio,
+            lateral_resistance_ratio=soil.lateral_resistance_ratio,
+        )
+    return ClayUndrainedModel(
+        undrained_shear_strength=soil.undrained_shear_strength,
+        clay_coefficient=soil.clay_coefficient,
+        rate_factor_per_log_cycle=soil.rate_factor_per_log_cycle,
+        reference_velocity=soil.reference_velocity,
+        vertical_force_ratio=soil.vertical_force_ratio,
+        lateral_resistance_ratio=soil.lateral_resistance_ratio,
+    )

@@ -1,0 +1,262 @@
+"""Steady towing on a flat or uniformly sloping bed, solved without time-stepping.
+
+Every body translates at the tow speed along world x and nothing rotates, so the
+velocity-dependent laws (friction, soil rate term, damping) are evaluated at that motion
+and the problem is one of static equilibrium of the same mechanism under the same force
+laws as the time-domain model (:mod:`ploughsim.model.loads`).
+
+Unknowns: the nine generalised coordinates of :mod:`ploughsim.model.geometry` and the
+commanded depth-cylinder length (the depth servo's set point, equal on both sides).
+Equations: the nine generalised forces vanish (virtual work, Jacobians by central
+differences of the forward kinematics) and the share depth equals the target. In steady
+state the trench floor under the heel is at the tip's own depth (the tip cut it).
+The vessel tow point is fixed ahead at a layback chosen from the towline's length.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ploughsim.deck.loader import Scenario
+from ploughsim.model.assembly import PloughModel
+from ploughsim.model.geometry import Configuration, configuration, depth_cylinder_length
+from ploughsim.model.loads import ARM_PORT, ARM_STARBOARD, BodyMotion, LoadSet, evaluate_loads
+from ploughsim.model.rotations import attitude_from_rotation, small_rotation_vector
+
+_STEP = 1e-6  # finite-difference step on the generalised coordinates [m or rad]
+
+
+class SteadyStateError(RuntimeError):
+    """The steady towing equilibrium could not be found."""
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """Steady towing solution. Forces [N], lengths [m], angles [rad].
+
+    ``skid_arm_joint_force`` is the force each skid arm puts on the steering frame at
+    its hinge, in body-frame components (x forward, y port, z up), shape (2, 3).
+    Cylinder forces are thrusts (positive in compression).
+    """
+
+    coordinates: np.ndarray
+    depth_cylinder_command: float
+    vessel_position: np.ndarray
+    speed: float
+    share_depth: float
+    pitch: float
+    roll: float
+    yaw: float
+    tow_force: float
+    tow_force_vector: np.ndarray
+    tow_force_vessel: float
+    tow_angle: float
+    skid_normal_force: np.ndarray
+    skid_friction_force: np.ndarray
+    heel_normal_force: float
+    heel_friction_force: float
+    skid_arm_joint_force: np.ndarray
+    depth_cylinder_force: np.ndarray
+    depth_cylinder_length: np.ndarray
+    steering_cylinder_force: np.ndarray
+    soil_force_static: float
+    soil_force_rate: float
+    share_vertical_force: float
+    loads: LoadSet
+
+    @property
+    def soil_force_friction(self) -> float:
+        """Friction part of the resistance: skids plus heel [N] (the 'mu W' term)."""
+        return float(self.skid_friction_force.sum() + self.heel_friction_force)
+
+
+def steady_floor(model: PloughModel, config: Configuration):
+    """Trench floor in steady state: parallel to the bed at the tip's depth."""
+    tip = config.body.position
+    depth = model.seabed.height(tip[0], tip[1]) - tip[2]
+    return lambda x, y: model.seabed.height(x, y) - depth
+
+
+def _motions(speed: float) -> list[BodyMotion]:
+    return [BodyMotion(np.array([speed, 0.0, 0.0]), np.zeros(3)) for _ in range(4)]
+
+
+def _body_jacobians(model: PloughModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Translational and rotational Jacobians of every body's reference point, (4, 3, 9)."""
+    linear = np.zeros((4, 3, q.size))
+    angular = np.zeros((4, 3, q.size))
+    for j in range(q.size):
+        step = np.zeros(q.size)
+        step[j] = _STEP
+        plus = configuration(model.geometry, q + step)
+        minus = configuration(model.geometry, q - step)
+        for body, (pose_plus, pose_minus) in enumerate(
+            zip(
+                (plus.body, plus.frame, *plus.arms),
+                (minus.body, minus.frame, *minus.arms),
+                strict=True,
+            )
+        ):
+            linear[body, :, j] = (pose_plus.position - pose_minus.position) / (2 * _STEP)
+            angular[body, :, j] = small_rotation_vector(pose_plus.rotation @ pose_minus.rotation.T) / (
+                2 * _STEP
+            )
+    return linear, angular
+
+
+def generalised_forces(loads: LoadSet, linear: np.ndarray, angular: np.ndarray) -> np.ndarray:
+    """Q_j = sum over bodies of F . dp/dq_j + tau . dtheta/dq_j."""
+    return np.einsum("bi,bij->j", loads.force, linear) + np.einsum("bi,bij->j", loads.torque, angular)
+
+
+def _initial_guess(model: PloughModel, vessel: np.ndarray) -> np.ndarray:
+    """Kinematic start: share at the target depth, contacts loaded, line stretched.
+
+    Every penalty law has a kink at first contact; starting with each contact already
+    compressed by about its share of the weight keeps Newton on the smooth side.
+    """
+    deck = model.scenario.deck
+    depth = deck.control.target_depth
+    weight = model.geometry.total_submerged_weight
+    skids, heel = deck.plough.skids, deck.plough.heel
+    shoe_sinkage = weight / 3.0 / skids.contact_stiffness
+    heel_sinkage = weight / 3.0 / heel.contact_stiffness
+    tip_height = model.seabed.height(0.0, 0.0) - depth
+    pitch = heel_sinkage / deck.plough.share.base_length  # nose up sinks the heel
+    q = np.array([0.0, 0.0, tip_height, 0.0, pitch, 0.0, deck.control.steering_angle, 0.0, 0.0])
+    for side in range(2):
+
+        def shoe_below_bed(angle: float, side: int = side) -> float:
+            trial = q.copy()
+            trial[7 + side] = angle
+            centre = configuration(model.geometry, trial).arms[side].point(
+                model.geometry.shoe_centres[side]
+            )
+            return centre[2] - model.seabed.height(centre[0], centre[1]) + shoe_sinkage
+
+        q[7 + side] = brentq(shoe_below_bed, -1.2, 1.2, xtol=1e-12)
+    command = depth_cylinder_length(model.geometry, 0, q[7])
+    resistance = model.heel_and_share.soil.resistance(depth, deck.vessel.speed)
+    tow_estimate = skids.friction_coefficient * weight + resistance.forward
+    bridle = configuration(model.geometry, q).body.point(model.geometry.tow_point)
+    rise = vessel[2] - bridle[2]
+    length = deck.towline.length
+    if hasattr(model.towline, "stiffness"):
+        length += tow_estimate / model.towline.stiffness
+    span = np.sqrt(max(length**2 - rise**2, 1.0))
+    q[0] = vessel[0] - span - bridle[0]
+    return np.append(q, command)
+
+
+def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterations: int = 60):
+    """Newton's method with a finite-difference Jacobian and backtracking on |residual|.
+
+    Plain quasi-Newton (MINPACK hybrd) stalls on the contact kinks; halving the step
+    until the residual norm falls keeps every iterate near the smooth branch.
+    """
+    unknowns = start.copy()
+    current = residual(unknowns)
+    for _ in range(iterations):
+        norm = np.linalg.norm(current)
+        if norm < tolerance:
+            break
+        jacobian = np.empty((current.size, unknowns.size))
+        for j in range(unknowns.size):
+            step = np.zeros(unknowns.size)
+            step[j] = 1e-7
+            jacobian[:, j] = (residual(unknowns + step) - residual(unknowns - step)) / 2e-7
+        direction = np.linalg.solve(jacobian, -current)
+        fraction = 1.0
+        while fraction > 1e-4:
+            trial = unknowns + fraction * direction
+            trial_residual = residual(trial)
+            if np.linalg.norm(trial_residual) < norm:
+                unknowns, current = trial, trial_residual
+                break
+            fraction *= 0.5
+        else:
+            break
+    return unknowns, current
+
+
+def steady_state(scenario: Scenario, model: PloughModel | None = None) -> SteadyState:
+    """Solve steady towing at the vessel speed for the scenario's target depth.
+
+    Raises
+    ------
+    SteadyStateError
+        If the equilibrium cannot be found (for example the plough cannot stay on its skids).
+    """
+    model = model or PloughModel.from_scenario(scenario)
+    deck = scenario.deck
+    speed = deck.vessel.speed
+    vessel = np.array([deck.towline.length * 1.0, 0.0, model.vessel_tow_point_height])
+    motions = _motions(speed)
+    target = deck.control.target_depth
+    weight = model.geometry.total_submerged_weight
+    scale = np.array([weight] * 3 + [weight * 10.0] * 4 + [weight] * 2)
+
+    def loads_at(unknowns: np.ndarray) -> tuple[LoadSet, Configuration]:
+        q, command = unknowns[:9], unknowns[9]
+        config = configuration(model.geometry, q)
+        loads = evaluate_loads(
+            model, config, motions, steady_floor(model, config), (command, command), vessel, motions[0].velocity * 0
+        )
+        return loads, config
+
+    def residual(unknowns: np.ndarray) -> np.ndarray:
+        loads, _ = loads_at(unknowns)
+        linear, angular = _body_jacobians(model, unknowns[:9])
+        forces = generalised_forces(loads, linear, angular) / scale
+        return np.append(forces, (loads.parts["share_depth"] - target) / target)
+
+    unknowns, remainder = _damped_newton(residual, _initial_guess(model, vessel))
+    if not np.all(np.isfinite(remainder)) or np.max(np.abs(remainder)) > 1e-8:
+        raise SteadyStateError(
+            "steady towing equilibrium not found: largest scaled residual "
+            f"{np.max(np.abs(remainder)):.3g} (the plough may not stay on its skids and heel)"
+        )
+    loads, config = loads_at(unknowns)
+    if min(loads.parts["skid_normal_force"]) <= 0.0 or loads.parts["heel_normal_force"] <= 0.0:
+        raise SteadyStateError("no steady towing on skids and heel: a contact has lifted off")
+    return _package(model, unknowns, loads, config, vessel, speed)
+
+
+def _package(model, unknowns, loads, config, vessel, speed) -> SteadyState:
+    parts = loads.parts
+    roll, pitch, yaw = attitude_from_rotation(config.body.rotation)
+    tow = np.asarray(parts["tow_force_vector"])
+    # Arm in equilibrium: the frame's force on it balances every other load, so the
+    # arm's force on the frame equals the sum of the other loads on the arm.
+    joint = np.array(
+        [config.body.rotation.T @ loads.force[arm] for arm in (ARM_PORT, ARM_STARBOARD)]
+    )
+    return SteadyState(
+        coordinates=unknowns[:9],
+        depth_cylinder_command=float(unknowns[9]),
+        vessel_position=vessel,
+        speed=speed,
+        share_depth=float(parts["share_depth"]),
+        pitch=pitch,
+        roll=roll,
+        yaw=yaw,
+        tow_force=float(np.linalg.norm(tow)),
+        tow_force_vector=tow,
+        tow_force_vessel=float(parts["tow_force_vessel"]),
+        tow_angle=float(np.arctan2(tow[2], np.hypot(tow[0], tow[1]))),
+        skid_normal_force=np.array(parts["skid_normal_force"]),
+        skid_friction_force=np.array(parts["skid_friction_force"]),
+        heel_normal_force=float(parts["heel_normal_force"]),
+        heel_friction_force=float(parts["heel_friction_force"]),
+        skid_arm_joint_force=joint,
+        depth_cylinder_force=np.array(parts["depth_cylinder_force"]),
+        depth_cylinder_length=np.array(parts["depth_cylinder_length"]),
+        steering_cylinder_force=np.array(parts["steering_cylinder_force"]),
+        soil_force_static=float(parts["soil_force_static"]),
+        soil_force_rate=float(parts["soil_force_rate"]),
+        share_vertical_force=float(parts["share_vertical_force"]),
+        loads=loads,
+    )
