@@ -1,0 +1,302 @@
+"""The only module that imports the multibody engine (Exudyn).
+
+It builds the four rigid bodies, the steering and hinge joints, the cylinders and the
+force elements from a :class:`ploughsim.model.assembly.PloughModel`, starts them from the
+steady-state solution, integrates with implicit generalised-alpha, and hands each step's
+state to a callback.
+
+Engine conventions verified for Exudyn 1.13 (tests/test_engine_conventions.py):
+a connector user function returns the force the connector applies to its *first*
+marker, so the second marker (the plough) receives the negated value; the rigid-body
+spring-damper receives the second marker's Tait-Bryan x-y-z angles relative to the first.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import exudyn as exu
+import numpy as np
+from exudyn.utilities import (
+    MarkerBodyPosition,
+    MarkerBodyRigid,
+    ObjectConnectorCartesianSpringDamper,
+    ObjectConnectorRigidBodySpringDamper,
+    ObjectConnectorSpringDamper,
+    ObjectGround,
+    ObjectJointRevoluteZ,
+    RigidBodyInertia,
+)
+
+from ploughsim.model.assembly import PloughModel
+from ploughsim.model.geometry import Configuration, Pose
+from ploughsim.model.loads import BodyMotion
+from ploughsim.model.rotations import rotation_from_xyz_angles, rotation_x
+
+ENGINE_NAME = f"exudyn {exu.__version__}"
+# Joint z axis along the body's y axis (the skid-arm hinge axis).
+_HINGE_AXIS = rotation_x(-np.pi / 2.0)
+
+
+@dataclass(frozen=True)
+class EngineSettings:
+    """Integrator settings passed to Exudyn; stored with every result."""
+
+    time_step: float
+    duration: float
+    spectral_radius: float
+    newton_absolute_tolerance: float
+
+    def as_json(self) -> str:
+        return json.dumps(
+            {
+                "engine": ENGINE_NAME,
+                "integrator": "implicit generalised-alpha (index-2 constraints)",
+                "time_step_s": self.time_step,
+                "duration_s": self.duration,
+                "spectral_radius": self.spectral_radius,
+                "newton_absolute_tolerance_N": self.newton_absolute_tolerance,
+                "modified_newton": True,
+                "hinges": "revolute joints (Lagrange multipliers)",
+            }
+        )
+
+
+@dataclass
+class EngineState:
+    """State of the four bodies at one instant (world frame)."""
+
+    time: float
+    configuration: Configuration
+    motions: list[BodyMotion]
+    hinge_forces_world: np.ndarray  # (2, 3): force of each arm on the steering frame [N]
+
+
+def _body_load_function(evaluate: Callable):
+    """Wrap an element's ``evaluate(position, rotation, velocity, angular_velocity)``."""
+
+    def user_function(
+        mbs, t, item, displacement, rotation, velocity, angular_velocity, *unused
+    ):
+        load = evaluate(
+            np.asarray(displacement),
+            rotation_from_xyz_angles(rotation),
+            np.asarray(velocity),
+            np.asarray(angular_velocity),
+        )
+        return [*(-load.force), *(-load.torque)]
+
+    return user_function
+
+
+class ExudynPlough:
+    """Exudyn system of the plough, built from a model and an initial configuration.
+
+    Parameters
+    ----------
+    model
+        The plough model (its towline is the one used in the time domain).
+    initial
+        Generalised coordinates to start from (the steady-state solution).
+    depth_cylinder_commands
+        Commanded depth-cylinder lengths (port, starboard) [m].
+    vessel_start
+        Vessel tow point at t = 0 [m]; the vessel moves at the model's speed along +x.
+    floor
+        Trench floor elevation function ``floor(x, y)`` used by the heel contact.
+    """
+
+    def __init__(self, model, initial, depth_cylinder_commands, vessel_start, floor, settings):
+        from ploughsim.model.geometry import configuration
+
+        self.model = model
+        self.settings = settings
+        self.vessel_start = np.asarray(vessel_start, float)
+        self.vessel_velocity = np.array([model.speed, 0.0, 0.0])
+        self.depth_cylinder_commands = depth_cylinder_commands
+        geometry = model.geometry
+        self.system_container = exu.SystemContainer()
+        mbs = self.mbs = self.system_container.AddSystem()
+        ground = mbs.AddObject(ObjectGround())
+        ground_rigid = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground, localPosition=[0, 0, 0]))
+        ground_point = mbs.AddMarker(MarkerBodyPosition(bodyNumber=ground, localPosition=[0, 0, 0]))
+
+        start = configuration(geometry, np.asarray(initial, float))
+        poses = [start.body, start.frame, *start.arms]
+        datas = [geometry.body, geometry.frame, *geometry.arms]
+        self.bodies, self.nodes = [], []
+        for pose, data in zip(poses, datas, strict=True):
+            inertia = RigidBodyInertia(
+                mass=data.mass,
+                inertiaTensor=data.inertia,
+                com=data.centre_of_gravity,
+                inertiaTensorAtCOM=True,
+            )
+            body = mbs.CreateRigidBody(
+                inertia=inertia,
+                referencePosition=list(pose.position),
+                referenceRotationMatrix=pose.rotation,
+                initialVelocity=list(self.vessel_velocity),
+                gravity=[0.0, 0.0, -data.submerged_weight / data.mass],
+            )
+            self.bodies.append(body)
+            self.nodes.append(mbs.GetObject(body)["nodeNumber"])
+        body, frame, arm_port, arm_starboard = self.bodies
+
+        def rigid_marker(owner, local):
+            return mbs.AddMarker(MarkerBodyRigid(bodyNumber=owner, localPosition=list(local)))
+
+        def point_marker(owner, local):
+            return mbs.AddMarker(MarkerBodyPosition(bodyNumber=owner, localPosition=list(local)))
+
+        mbs.AddObject(
+            ObjectJointRevoluteZ(
+                markerNumbers=[rigid_marker(body, geometry.pivot), rigid_marker(frame, [0, 0, 0])]
+            )
+        )
+        self.hinges = []
+        for side, arm in enumerate((arm_port, arm_starboard)):
+            self.hinges.append(
+                mbs.AddObject(
+                    ObjectJointRevoluteZ(
+                        markerNumbers=[
+                            rigid_marker(frame, geometry.hinges[side]),
+                            rigid_marker(arm, [0, 0, 0]),
+                        ],
+                        rotationMarker0=_HINGE_AXIS,
+                        rotationMarker1=_HINGE_AXIS,
+                    )
+                )
+            )
+            mbs.AddObject(
+                ObjectConnectorSpringDamper(
+                    markerNumbers=[
+                        point_marker(frame, geometry.depth_cylinder_frame_pins[side]),
+                        point_marker(arm, geometry.depth_cylinder_arm_pins[side]),
+                    ],
+                    stiffness=model.depth_cylinder.stiffness,
+                    damping=model.depth_cylinder.damping,
+                    referenceLength=depth_cylinder_commands[side],
+                )
+            )
+        for side, command in enumerate(model.steering_cylinder_commanded_lengths()):
+            mbs.AddObject(
+                ObjectConnectorSpringDamper(
+                    markerNumbers=[
+                        point_marker(body, geometry.steering_cylinder_body_pins[side]),
+                        point_marker(frame, geometry.steering_cylinder_frame_pins[side]),
+                    ],
+                    stiffness=model.steering_cylinder.stiffness,
+                    damping=model.steering_cylinder.damping,
+                    referenceLength=command,
+                )
+            )
+
+        zero6 = np.zeros((6, 6))
+        for side, arm in enumerate((arm_port, arm_starboard)):
+            mbs.AddObject(
+                ObjectConnectorRigidBodySpringDamper(
+                    markerNumbers=[ground_rigid, rigid_marker(arm, [0, 0, 0])],
+                    stiffness=zero6,
+                    damping=zero6,
+                    springForceTorqueUserFunction=_body_load_function(model.shoes[side].evaluate),
+                )
+            )
+        heel_and_share = model.heel_and_share
+
+        def soil_loads(position, rotation, velocity, angular_velocity):
+            return heel_and_share.evaluate(position, rotation, velocity, angular_velocity, floor)
+
+        mbs.AddObject(
+            ObjectConnectorRigidBodySpringDamper(
+                markerNumbers=[ground_rigid, rigid_marker(body, [0, 0, 0])],
+                stiffness=zero6,
+                damping=zero6,
+                springForceTorqueUserFunction=_body_load_function(soil_loads),
+            )
+        )
+        towline = model.towline
+        vessel_start, vessel_velocity = self.vessel_start, self.vessel_velocity
+        elastic = hasattr(towline, "tension")
+
+        def towline_force(mbs, t, item, displacement, velocity, *unused):
+            vessel = vessel_start + vessel_velocity * t
+            if elastic:
+                force = towline.force_on_plough(displacement, velocity, vessel, vessel_velocity)
+            else:
+                force = towline.force_on_plough(displacement, vessel)
+            return list(-force)
+
+        mbs.AddObject(
+            ObjectConnectorCartesianSpringDamper(
+                markerNumbers=[ground_point, point_marker(body, geometry.tow_point)],
+                springForceUserFunction=towline_force,
+            )
+        )
+        mbs.Assemble()
+
+    def vessel_position(self, time: float) -> np.ndarray:
+        """Vessel tow point at ``time`` [m]."""
+        return self.vessel_start + self.vessel_velocity * time
+
+    def state(self, time: float) -> EngineState:
+        """Read the current state of every body from the engine."""
+        mbs = self.mbs
+        output = exu.OutputVariableType
+        poses, motions = [], []
+        for node in self.nodes:
+            rotation = np.asarray(mbs.GetNodeOutput(node, output.RotationMatrix)).reshape(3, 3)
+            poses.append(Pose(np.asarray(mbs.GetNodeOutput(node, output.Position)), rotation))
+            motions.append(
+                BodyMotion(
+                    np.asarray(mbs.GetNodeOutput(node, output.Velocity)),
+                    np.asarray(mbs.GetNodeOutput(node, output.AngularVelocity)),
+                )
+            )
+        hinge_world = np.array(
+            [
+                poses[1].rotation
+                @ _HINGE_AXIS
+                @ np.asarray(mbs.GetObjectOutput(joint, output.ForceLocal))
+                for joint in self.hinges
+            ]
+        )
+        configuration = Configuration(poses[0], poses[1], (poses[2], poses[3]))
+        return EngineState(time, configuration, motions, hinge_world)
+
+    def run(self, on_step: Callable[[EngineState], bool]) -> str | None:
+        """Integrate to the end time, calling ``on_step`` before every step.
+
+        ``on_step`` returns False to stop the run early. Returns None when the run
+        completed or was stopped by ``on_step``, or the engine's failure message.
+        """
+        settings = self.settings
+        simulation = exu.SimulationSettings()
+        integration = simulation.timeIntegration
+        integration.numberOfSteps = int(round(settings.duration / settings.time_step))
+        integration.endTime = settings.duration
+        integration.verboseMode = 0
+        integration.generalizedAlpha.spectralRadius = settings.spectral_radius
+        integration.generalizedAlpha.computeInitialAccelerations = True
+        integration.newton.useModifiedNewton = True
+        integration.newton.absoluteTolerance = settings.newton_absolute_tolerance
+        integration.newton.relativeTolerance = 1e-8
+        integration.newton.maxIterations = 25
+        integration.adaptiveStep = False
+        simulation.solutionSettings.writeSolutionToFile = False
+        simulation.solutionSettings.sensorsWritePeriod = 1e9
+        simulation.displayStatistics = False
+        simulation.displayComputationTime = False
+
+        def pre_step(mbs, t):
+            return bool(on_step(self.state(t)))
+
+        self.mbs.SetPreStepUserFunction(pre_step)
+        try:
+            finished = self.mbs.SolveDynamic(simulation)
+        except Exception as error:  # Exudyn raises RuntimeError/ValueError on solver failure
+            return f"engine stopped: {error}"
+        del finished
+        return None

@@ -1,0 +1,258 @@
+"""Results of a run: one xarray Dataset with units and provenance, plus a summary.
+
+Dimensions: ``time`` [s]; ``skid`` and ``steering_cylinder`` (port, starboard);
+``component`` (x, y, z; body frame for joint forces, world for positions);
+``trench_station`` for the cut trench profile. Every variable carries CF-style
+``units`` and a ``long_name``; the Dataset attributes carry the package version, the
+engine and its settings, the canonical deck and its SHA-256, the events and how the run
+ended.
+"""
+
+from __future__ import annotations
+
+import json
+from datetime import UTC, datetime
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ploughsim.version import __version__
+
+SIDES = ["port", "starboard"]
+COMPONENTS = ["x", "y", "z"]
+
+#: name -> (units, long name, extra dims)
+VARIABLES: dict[str, tuple[str, str, tuple[str, ...]]] = {
+    "position": ("m", "share tip position in the world frame", ("component",)),
+    "speed": ("m s-1", "horizontal speed of the share tip", ()),
+    "pitch": ("degree", "body pitch, nose up positive", ()),
+    "roll": ("degree", "body roll, port side up positive", ()),
+    "yaw": ("degree", "body heading, to port positive", ()),
+    "share_depth": ("m", "share tip depth below the local seabed", ()),
+    "tow_force": ("N", "towline tension at the bridle", ()),
+    "tow_force_vessel": ("N", "towline tension at the vessel", ()),
+    "tow_angle": ("degree", "towline angle above horizontal at the bridle", ()),
+    "skid_normal_force": ("N", "seabed normal force on each skid shoe", ("skid",)),
+    "skid_friction_force": ("N", "seabed friction force on each skid shoe", ("skid",)),
+    "skid_arm_joint_force": (
+        "N",
+        "force of each skid arm on the steering frame at its hinge, body frame",
+        ("skid", "component"),
+    ),
+    "depth_cylinder_force": ("N", "depth-cylinder thrust (compression positive)", ("skid",)),
+    "depth_cylinder_length": ("m", "depth-cylinder pin-to-pin length", ("skid",)),
+    "steering_cylinder_force": (
+        "N",
+        "steering-cylinder thrust (compression positive)",
+        ("steering_cylinder",),
+    ),
+    "steering_angle": ("degree", "steering frame angle relative to the body, port positive", ()),
+    "soil_force_friction": ("N", "friction term: skid and heel friction", ()),
+    "soil_force_static": ("N", "static passive share resistance term", ()),
+    "soil_force_rate": ("N", "rate-dependent share resistance term", ()),
+    "soil_force_total": ("N", "friction plus static plus rate terms", ()),
+    "heel_normal_force": ("N", "trench-floor normal force on the share heel", ()),
+    "energy_towline_work": ("J", "work done by the towline on the plough", ()),
+    "energy_soil_dissipation": ("J", "energy dissipated by the share soil forces", ()),
+    "energy_friction_dissipation": ("J", "energy dissipated by skid and heel friction", ()),
+    "energy_damping_dissipation": ("J", "energy dissipated by contact and cylinder damping", ()),
+    "energy_potential": ("J", "potential energy of the submerged weights", ()),
+    "energy_kinetic": ("J", "kinetic energy of the plough bodies", ()),
+    "energy_elastic": ("J", "energy stored in contacts, cylinders and towline", ()),
+}
+
+
+def build_dataset(scenario, rows, trench, events, termination, settings) -> xr.Dataset:
+    """Assemble the recorded rows into the results Dataset."""
+    deck = scenario.deck
+    every = deck.solver.record_every
+    kept = rows[::every] if rows else []
+    if rows and kept[-1] is not rows[-1]:
+        kept.append(rows[-1])
+    time = np.array([row["time"] for row in kept])
+    data_vars = {}
+    for name, (units, long_name, dims) in VARIABLES.items():
+        values = np.array([np.asarray(row[name], float) for row in kept]).reshape(
+            (len(kept), *[{"component": 3, "skid": 2, "steering_cylinder": 2}[d] for d in dims])
+        )
+        data_vars[name] = (("time", *dims), values, {"units": units, "long_name": long_name})
+    mechanical = (
+        np.array([row["energy_potential"] + row["energy_kinetic"] + row["energy_elastic"] for row in kept])
+        if kept
+        else np.array([])
+    )
+    if kept:
+        work = data_vars["energy_towline_work"][1]
+        dissipated = sum(
+            data_vars[k][1]
+            for k in ("energy_soil_dissipation", "energy_friction_dissipation", "energy_damping_dissipation")
+        )
+        with np.errstate(divide="ignore", invalid="ignore"):
+            error = np.where(work > 0, (work - dissipated - (mechanical - mechanical[0])) / work, 0.0)
+    else:
+        error = np.array([])
+    data_vars["energy_balance_error"] = (
+        ("time",),
+        error,
+        {"units": "1", "long_name": "towline work less dissipation less change of energy, over work"},
+    )
+    floor = trench.floor
+    stations = trench.distance
+    data_vars["trench_floor_elevation"] = (
+        ("trench_station",),
+        floor,
+        {"units": "m", "long_name": "elevation of the cut trench floor"},
+    )
+    seabed = np.array([scenario_seabed_height(scenario, x) for x in stations])
+    data_vars["trench_depth"] = (
+        ("trench_station",),
+        seabed - floor,
+        {"units": "m", "long_name": "depth of the cut trench below the seabed"},
+    )
+    start = stations[0] if stations.size else 0.0
+    coords = {
+        "time": ("time", time, {"units": "s", "long_name": "simulated time"}),
+        "distance": (
+            "time",
+            np.array([row["distance"] for row in kept]),
+            {"units": "m", "long_name": "distance travelled by the share tip along x"},
+        ),
+        "skid": SIDES,
+        "steering_cylinder": SIDES,
+        "component": COMPONENTS,
+        "trench_distance": (
+            "trench_station",
+            stations - start,
+            {"units": "m", "long_name": "distance along the trench from the start"},
+        ),
+    }
+    attrs = {
+        "title": deck.title or "ploughsim run",
+        "ploughsim_version": __version__,
+        "engine": json.loads(settings.as_json())["engine"],
+        "engine_settings": settings.as_json(),
+        "deck": scenario.canonical_json,
+        "deck_sha256": scenario.sha256,
+        "deck_source": str(scenario.source or ""),
+        "created": datetime.now(UTC).isoformat(timespec="seconds"),
+        "events": json.dumps(events),
+        "termination": termination,
+        "references": "Cathie & Wintgens 2001 (OTC 13143); shared/reference/towforce-notes.md",
+        "Conventions": "CF-1.8",
+    }
+    return xr.Dataset(data_vars, coords, attrs)
+
+
+def scenario_seabed_height(scenario, x: float) -> float:
+    """Seabed elevation on the route centre line at x [m]."""
+    from ploughsim.model.seabed import Seabed
+
+    return float(Seabed.from_deck(scenario.deck.seabed).height(x, 0.0))
+
+
+#: Channels summarised (mean, minimum, maximum over the steady window).
+SUMMARY_CHANNELS = (
+    "tow_force",
+    "tow_force_vessel",
+    "tow_angle",
+    "share_depth",
+    "pitch",
+    "roll",
+    "yaw",
+    "speed",
+    "soil_force_friction",
+    "soil_force_static",
+    "soil_force_rate",
+    "heel_normal_force",
+)
+
+
+class Results:
+    """Results of one run.
+
+    Attributes
+    ----------
+    data : xarray.Dataset
+        All recorded channels (see module docstring).
+    steady : ploughsim.steady.SteadyState or None
+        The steady towing solution the run started from.
+    """
+
+    def __init__(self, data: xr.Dataset, steady=None):
+        self.data = data
+        self.steady = steady
+
+    @property
+    def termination(self) -> str:
+        return str(self.data.attrs["termination"])
+
+    @property
+    def completed(self) -> bool:
+        return self.termination == "completed"
+
+    def steady_window(self) -> xr.Dataset:
+        """The last quarter of the run, where start-up transients have died out."""
+        time = self.data["time"]
+        if time.size == 0:
+            return self.data
+        return self.data.sel(time=slice(float(time[-1]) * 0.75, None))
+
+    def summary(self) -> dict:
+        """Key figures: means, minima and maxima over the steady window, events, balance."""
+        window = self.steady_window()
+        channels = {}
+        for name in SUMMARY_CHANNELS:
+            values = window[name].values
+            channels[name] = {
+                "units": window[name].attrs["units"],
+                "mean": float(np.mean(values)) if values.size else None,
+                "minimum": float(np.min(values)) if values.size else None,
+                "maximum": float(np.max(values)) if values.size else None,
+            }
+        for name in ("skid_normal_force", "depth_cylinder_force", "steering_cylinder_force"):
+            channels[name] = {
+                "units": "N",
+                "mean": [float(v) for v in window[name].mean("time").values],
+                "maximum": [float(v) for v in window[name].max("time").values],
+            }
+        joint = window["skid_arm_joint_force"]
+        channels["skid_arm_joint_force"] = {
+            "units": "N",
+            "frame": "body (x forward, y port, z up); force of arm on frame",
+            "mean": joint.mean("time").values.tolist(),
+            "maximum_magnitude": [
+                float(v) for v in np.sqrt((joint**2).sum("component")).max("time").values
+            ],
+        }
+        balance = self.data["energy_balance_error"].values
+        return {
+            "title": self.data.attrs["title"],
+            "termination": self.termination,
+            "simulated_time_s": float(self.data["time"][-1]) if self.data["time"].size else 0.0,
+            "distance_m": float(self.data["distance"][-1]) if self.data["time"].size else 0.0,
+            "steady_window_start_s": float(window["time"][0]) if window["time"].size else None,
+            "channels": channels,
+            "energy_balance_error": float(balance[-1]) if balance.size else None,
+            "events": json.loads(self.data.attrs["events"]),
+            "steady_state": None
+            if self.steady is None
+            else {
+                "tow_force_N": self.steady.tow_force,
+                "share_depth_m": self.steady.share_depth,
+                "skid_normal_force_N": self.steady.skid_normal_force.tolist(),
+                "depth_cylinder_force_N": self.steady.depth_cylinder_force.tolist(),
+            },
+        }
+
+    def to_netcdf(self, path: str | Path) -> Path:
+        """Write the Dataset alone to a NetCDF file readable by plain xarray."""
+        from ploughsim.output.writers import write_netcdf
+
+        return write_netcdf(self.data, Path(path))
+
+    def write(self, directory: str | Path, plots: bool = True) -> dict[str, Path]:
+        """Write results.nc, summary.json, timeseries.csv and the plots, atomically."""
+        from ploughsim.output.writers import write_results
+
+        return write_results(self.data, Path(directory), self.summary(), make_plots=plots)

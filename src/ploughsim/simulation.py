@@ -1,0 +1,207 @@
+"""Time-domain simulation of a scenario: steady start, integration, recording, checks.
+
+The run starts from the steady towing solution (skids on, not in, the seabed; share at
+depth; every body moving at the tow speed), so the implicit solver never starts from an
+unbalanced state. Before every step the recorder reads the engine state, extends the cut
+trench profile, evaluates the same force laws for reporting and for the energy audit,
+and checks for divergence.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from ploughsim.deck.loader import Scenario
+from ploughsim.engine.exudyn_adapter import EngineSettings, EngineState, ExudynPlough
+from ploughsim.model.assembly import PloughModel
+from ploughsim.model.loads import evaluate_loads
+from ploughsim.model.rotations import attitude_from_rotation
+from ploughsim.model.towline import CatenaryTowline
+from ploughsim.model.trench import TrenchProfile
+from ploughsim.results import Results, build_dataset
+from ploughsim.steady import SteadyState, steady_state
+
+#: Pitch or roll beyond which the plough is taken to have overturned [rad].
+OVERTURN_ANGLE = math.radians(45.0)
+#: Speed, as a multiple of the tow speed, beyond which motion is taken as runaway [-].
+RUNAWAY_SPEED_FACTOR = 10.0
+
+
+class Recorder:
+    """Collects one row of outputs per step and integrates the energy audit."""
+
+    def __init__(self, model: PloughModel, engine: ExudynPlough, trench: TrenchProfile, progress):
+        self.model, self.engine, self.trench, self.progress = model, engine, trench, progress
+        self.rows: list[dict] = []
+        self.events: list[dict] = []
+        self.termination = "completed"
+        self._start_x: float | None = None
+        self._last_powers: tuple[float, float, float, float] | None = None
+        self._works = np.zeros(4)  # towline, soil, friction, damping [J]
+        self._ridden_out = False
+
+    def __call__(self, state: EngineState) -> bool:
+        model, engine = self.model, self.engine
+        config = state.configuration
+        tip = config.body.position
+        coordinates = np.concatenate([p.position for p in (config.body, config.frame, *config.arms)])
+        if not np.all(np.isfinite(coordinates)):
+            self.termination = f"diverged: non-finite state at t = {state.time:.3f} s"
+            return False
+        self.trench.record(tip[0], tip[2])
+        loads = evaluate_loads(
+            model,
+            config,
+            state.motions,
+            lambda x, y: self.trench.floor_height(x),
+            engine.depth_cylinder_commands,
+            engine.vessel_position(state.time),
+            engine.vessel_velocity,
+        )
+        parts = loads.parts
+        roll, pitch, yaw = attitude_from_rotation(config.body.rotation)
+        frame_roll, frame_pitch, frame_yaw = attitude_from_rotation(config.frame.rotation)
+        if self._start_x is None:
+            self._start_x = tip[0]
+        distance = tip[0] - self._start_x
+        speed = float(np.hypot(*state.motions[0].velocity[:2]))
+
+        powers = (
+            parts["towline_power"],
+            -parts["soil_power"],
+            -parts["friction_power"],
+            parts["damping_power"],
+        )
+        if self._last_powers is not None:
+            step = state.time - self.rows[-1]["time"]
+            self._works += 0.5 * step * (np.array(powers) + np.array(self._last_powers))
+        self._last_powers = powers
+        potential = kinetic = 0.0
+        geometry = model.geometry
+        for pose, motion, data in zip(
+            (config.body, config.frame, *config.arms),
+            state.motions,
+            (geometry.body, geometry.frame, *geometry.arms),
+            strict=True,
+        ):
+            lever = pose.rotation @ data.centre_of_gravity
+            potential += data.submerged_weight * (pose.position[2] + lever[2])
+            velocity = motion.of_point(lever)
+            omega_local = pose.rotation.T @ motion.angular_velocity
+            kinetic += 0.5 * data.mass * velocity @ velocity + 0.5 * omega_local @ data.inertia @ omega_local
+
+        tow = np.asarray(parts["tow_force_vector"])
+        friction = float(sum(parts["skid_friction_force"]) + parts["heel_friction_force"])
+        depth = float(parts["share_depth"])
+        self.rows.append(
+            {
+                "time": state.time,
+                "distance": distance,
+                "position": tip.copy(),
+                "speed": speed,
+                "pitch": math.degrees(pitch),
+                "roll": math.degrees(roll),
+                "yaw": math.degrees(yaw),
+                "share_depth": depth,
+                "tow_force": float(np.linalg.norm(tow)),
+                "tow_force_vessel": float(parts["tow_force_vessel"]),
+                "tow_angle": math.degrees(math.atan2(tow[2], math.hypot(tow[0], tow[1]))),
+                "skid_normal_force": list(parts["skid_normal_force"]),
+                "skid_friction_force": list(parts["skid_friction_force"]),
+                "skid_arm_joint_force": [config.body.rotation.T @ f for f in state.hinge_forces_world],
+                "depth_cylinder_force": list(parts["depth_cylinder_force"]),
+                "depth_cylinder_length": list(parts["depth_cylinder_length"]),
+                "steering_cylinder_force": list(parts["steering_cylinder_force"]),
+                "steering_angle": math.degrees(frame_yaw - yaw),
+                "soil_force_friction": friction,
+                "soil_force_static": float(parts["soil_force_static"]),
+                "soil_force_rate": float(parts["soil_force_rate"]),
+                "soil_force_total": friction + float(parts["soil_force_static"] + parts["soil_force_rate"]),
+                "heel_normal_force": float(parts["heel_normal_force"]),
+                "energy_towline_work": self._works[0],
+                "energy_soil_dissipation": self._works[1],
+                "energy_friction_dissipation": self._works[2],
+                "energy_damping_dissipation": self._works[3],
+                "energy_potential": potential,
+                "energy_kinetic": kinetic,
+                "energy_elastic": float(parts["elastic_energy"]),
+            }
+        )
+        del frame_roll, frame_pitch
+        if self.progress is not None and len(self.rows) % 50 == 0:
+            self.progress.update(50)
+
+        if depth <= 0.0 and not self._ridden_out:
+            self._ridden_out = True
+            self.events.append(
+                {
+                    "kind": "ride_out",
+                    "time": state.time,
+                    "distance": distance,
+                    "message": "share tip left the soil (share depth <= 0)",
+                }
+            )
+        if abs(pitch) > OVERTURN_ANGLE or abs(roll) > OVERTURN_ANGLE:
+            self.termination = (
+                f"diverged: plough overturning (pitch {math.degrees(pitch):.1f} deg, "
+                f"roll {math.degrees(roll):.1f} deg) at t = {state.time:.3f} s"
+            )
+            return False
+        if speed > RUNAWAY_SPEED_FACTOR * model.speed + 1.0:
+            self.termination = f"diverged: runaway motion ({speed:.2f} m/s) at t = {state.time:.3f} s"
+            return False
+        return True
+
+
+def _time_domain_model(model: PloughModel, steady: SteadyState) -> PloughModel:
+    """Swap a catenary towline for its pre-solved table (MoorPy is too slow per call)."""
+    if not isinstance(model.towline, CatenaryTowline):
+        return model
+    bridle = steady.loads.parts["bridle_position"]
+    span = float(np.hypot(*(steady.vessel_position - bridle)[:2]))
+    rise = float(steady.vessel_position[2] - bridle[2])
+    table = model.towline.tabulate(rise, (0.8 * span, min(1.2 * span, model.towline.length * 1.01)))
+    return dataclasses.replace(model, towline=table)
+
+
+def simulate(scenario: Scenario, progress: bool = False) -> Results:
+    """Run the scenario in the time domain and return its results.
+
+    A run that diverges stops with ``termination`` set to the reason and keeps what it
+    computed up to then; ride-out is reported as an event, not an error.
+    """
+    deck = scenario.deck
+    model = PloughModel.from_scenario(scenario)
+    steady = steady_state(scenario, model)
+    run_model = _time_domain_model(model, steady)
+    settings = EngineSettings(
+        deck.solver.time_step,
+        deck.solver.duration,
+        deck.solver.spectral_radius,
+        deck.solver.newton_absolute_tolerance,
+    )
+    tip = steady.coordinates[:3]
+    trench = TrenchProfile(tip[0], tip[2])
+    engine = ExudynPlough(
+        run_model,
+        steady.coordinates,
+        (steady.depth_cylinder_command,) * 2,
+        steady.vessel_position,
+        lambda x, y: trench.floor_height(x),
+        settings,
+    )
+    steps = int(round(settings.duration / settings.time_step))
+    bar = tqdm(total=steps, unit="step", desc="simulating", disable=not progress, leave=False)
+    recorder = Recorder(run_model, engine, trench, bar)
+    failure = engine.run(recorder)
+    bar.close()
+    if failure is not None:
+        recorder.termination = f"diverged: {failure}"
+    elif recorder.termination == "completed":
+        recorder(engine.state(settings.duration))
+    dataset = build_dataset(scenario, recorder.rows, trench, recorder.events, recorder.termination, settings)
+    return Results(dataset, steady)
