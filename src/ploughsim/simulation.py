@@ -202,6 +202,6 @@ def simulate(scenario: Scenario, progress: bool = False) -> Results:
     if failure is not None:
         recorder.termination = f"diverged: {failure}"
     elif recorder.termination == "completed":
-        recorder(engine.state(settings.duration))
+        recorder(engine.state(engine.current_time()))
     dataset = build_dataset(scenario, recorder.rows, trench, recorder.events, recorder.termination, settings)
     return Results(dataset, steady)

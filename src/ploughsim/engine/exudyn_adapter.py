@@ -241,6 +241,10 @@ class ExudynPlough:
         """Vessel tow point at ``time`` [m]."""
         return self.vessel_start + self.vessel_velocity * time
 
+    def current_time(self) -> float:
+        """Time of the state currently held by the engine [s]."""
+        return float(self.mbs.systemData.GetTime(exu.ConfigurationType.Current))
+
     def state(self, time: float) -> EngineState:
         """Read the current state of every body from the engine."""
         mbs = self.mbs
@@ -291,7 +295,10 @@ class ExudynPlough:
         simulation.displayComputationTime = False
 
         def pre_step(mbs, t):
-            return bool(on_step(self.state(t)))
+            # The engine passes the end time of the step about to be taken; the state
+            # read here is still that of the step's start (verified: tow tension from
+            # the vessel position at t - h matches the steady state exactly).
+            return bool(on_step(self.state(t - settings.time_step)))
 
         self.mbs.SetPreStepUserFunction(pre_step)
         try:

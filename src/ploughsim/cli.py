@@ -1,0 +1,131 @@
+"""Command-line interface: ``ploughsim run | check | presets | schema``.
+
+Exit codes: 0 success; 2 the deck was refused (nothing written); 3 the run diverged
+(results up to the failure written); 1 any other failure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+EXIT_DECK_ERROR = 2
+EXIT_DIVERGED = 3
+
+
+def _summary_table(summary: dict) -> str:
+    channels = summary["channels"]
+    kilo = {"N": ("kN", 1e-3)}
+    lines = [
+        f"{summary['title']}",
+        f"termination: {summary['termination']}   simulated {summary['simulated_time_s']:.1f} s, "
+        f"{summary['distance_m']:.2f} m",
+        f"steady window from t = {summary['steady_window_start_s']:.1f} s:",
+        f"  {'channel':<26}{'mean':>12}{'min':>12}{'max':>12}  unit",
+    ]
+    for name, values in channels.items():
+        if not isinstance(values.get("mean"), float):
+            continue
+        unit, factor = kilo.get(values["units"], (values["units"], 1.0))
+        lines.append(
+            f"  {name:<26}{values['mean'] * factor:>12.4g}{values['minimum'] * factor:>12.4g}"
+            f"{values['maximum'] * factor:>12.4g}  {unit}"
+        )
+    for name in ("skid_normal_force", "depth_cylinder_force", "steering_cylinder_force"):
+        port, starboard = (v * 1e-3 for v in channels[name]["mean"])
+        lines.append(f"  {name + ' (port/stbd)':<38}{port:>12.4g}{starboard:>12.4g}  kN")
+    joint = channels["skid_arm_joint_force"]["mean"][0]
+    lines.append(
+        "  skid_arm_joint_force port (x, y, z, body frame): "
+        + ", ".join(f"{v * 1e-3:.4g}" for v in joint)
+        + " kN"
+    )
+    lines.append(f"  energy balance error: {summary['energy_balance_error']:.2%}")
+    for event in summary["events"]:
+        lines.append(f"  event {event['kind']} at t = {event['time']:.2f} s, {event['distance']:.2f} m")
+    return "\n".join(lines)
+
+
+def _run(arguments) -> int:
+    from ploughsim.deck.loader import DeckError, load_scenario
+    from ploughsim.simulation import simulate
+
+    try:
+        scenario = load_scenario(arguments.deck)
+        from ploughsim.model.assembly import PloughModel
+
+        PloughModel.from_scenario(scenario)  # geometric checks before anything runs
+    except DeckError as error:
+        print(error, file=sys.stderr)
+        return EXIT_DECK_ERROR
+    out = Path(arguments.out) if arguments.out else scenario.output_directory()
+    results = simulate(scenario, progress=not arguments.quiet)
+    files = results.write(out, plots=scenario.deck.output.plots)
+    print(_summary_table(results.summary()))
+    print(f"results written to {out}/ ({', '.join(sorted(p.name for p in files.values()))})")
+    if not results.completed:
+        print(f"run stopped: {results.termination}", file=sys.stderr)
+        return EXIT_DIVERGED
+    return 0
+
+
+def _check(arguments) -> int:
+    from ploughsim.deck.loader import DeckError, load_scenario
+    from ploughsim.model.assembly import PloughModel
+
+    try:
+        scenario = load_scenario(arguments.deck)
+        PloughModel.from_scenario(scenario)
+    except DeckError as error:
+        print(error, file=sys.stderr)
+        return EXIT_DECK_ERROR
+    print(f"{arguments.deck}: valid (sha256 {scenario.sha256})")
+    return 0
+
+
+def _presets(arguments) -> int:
+    from ploughsim.deck.presets import load_preset, preset_names
+
+    for kind in ("ploughs", "soils"):
+        print(f"{kind}:")
+        for name in preset_names(kind):
+            data = load_preset(kind, name)
+            print(f"  {name}: {data.get('description', '')}")
+            for source in data.get("sources", []):
+                print(f"      - {source}")
+    return 0
+
+
+def _schema(arguments) -> int:
+    from ploughsim.deck.schema import Deck
+
+    print(json.dumps(Deck.model_json_schema(), indent=2))
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``ploughsim`` command."""
+    parser = argparse.ArgumentParser(prog="ploughsim", description=__doc__.splitlines()[0])
+    commands = parser.add_subparsers(dest="command", required=True)
+    run = commands.add_parser("run", help="run a scenario deck and write results")
+    run.add_argument("deck")
+    run.add_argument("--out", help="results folder (default: the deck's output.directory)")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.set_defaults(handler=_run)
+    check = commands.add_parser("check", help="validate a deck only")
+    check.add_argument("deck")
+    check.set_defaults(handler=_check)
+    commands.add_parser("presets", help="list plough and soil presets").set_defaults(
+        handler=_presets
+    )
+    commands.add_parser("schema", help="print the deck's JSON Schema").set_defaults(
+        handler=_schema
+    )
+    arguments = parser.parse_args(argv)
+    return arguments.handler(arguments)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
