@@ -137,7 +137,7 @@ def _initial_guess(model: PloughModel, vessel: np.ndarray) -> np.ndarray:
             )
             return centre[2] - model.seabed.height(centre[0], centre[1]) + shoe_sinkage
 
-        q[7 + side] = brentq(shoe_below_bed, -1.2, 1.2, xtol=1e-12)
+        q[7 + side] = _root_nearest_zero(shoe_below_bed)
     command = depth_cylinder_length(model.geometry, 0, q[7])
     resistance = model.heel_and_share.soil.resistance(depth, deck.vessel.speed)
     tow_estimate = skids.friction_coefficient * weight + resistance.forward
@@ -149,6 +149,21 @@ def _initial_guess(model: PloughModel, vessel: np.ndarray) -> np.ndarray:
     span = np.sqrt(max(length**2 - rise**2, 1.0))
     q[0] = vessel[0] - span - bridle[0]
     return np.append(q, command)
+
+
+def _root_nearest_zero(function, limit: float = 1.2, samples: int = 241) -> float:
+    """Root of a scalar function of an arm angle, the one closest to zero [rad].
+
+    The shoe height is not monotonic in the arm angle (the shoe swings through its lowest
+    point), so the bracket is found by sampling first.
+    """
+    angles = np.linspace(-limit, limit, samples)
+    values = np.array([function(a) for a in angles])
+    changes = np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]
+    if changes.size == 0:
+        raise SteadyStateError("the skid shoe cannot reach the seabed at the target depth")
+    best = changes[np.argmin(np.abs(angles[changes]))]
+    return float(brentq(function, angles[best], angles[best + 1], xtol=1e-12))
 
 
 def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterations: int = 60):

@@ -5,7 +5,8 @@ force elements from a :class:`ploughsim.model.assembly.PloughModel`, starts them
 steady-state solution, integrates with implicit generalised-alpha, and hands each step's
 state to a callback.
 
-Engine conventions verified for Exudyn 1.13 (tests/test_engine_conventions.py):
+Engine conventions verified for Exudyn 1.13 (end to end by tests/test_statics.py, whose
+settled time-domain run must match the closed-form statics):
 a connector user function returns the force the connector applies to its *first*
 marker, so the second marker (the plough) receives the negated value; the rigid-body
 spring-damper receives the second marker's Tait-Bryan x-y-z angles relative to the first.
@@ -289,10 +290,10 @@ class ExudynPlough:
         integration.newton.relativeTolerance = 1e-8
         integration.newton.maxIterations = 25
         integration.adaptiveStep = False
-        simulation.solutionSettings.writeSolutionToFile = False
-        simulation.solutionSettings.sensorsWritePeriod = 1e9
-        simulation.displayStatistics = False
-        simulation.displayComputationTime = False
+        simulation.solution.file.write = False  # Exudyn writes a solution file by default
+        simulation.solution.sensors.writePeriod = 1e9
+        simulation.show.statistics = False
+        simulation.show.computationTime = False
 
         def pre_step(mbs, t):
             # The engine passes the end time of the step about to be taken; the state
