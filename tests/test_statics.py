@@ -37,7 +37,12 @@ def sand_share_resistance(deck, depth, speed):
     soil = deck.soil
     static = soil.static_coefficient * soil.submerged_unit_weight * depth**3
     darcy = soil.rate_coefficient * WATER_UNIT_WEIGHT * speed / soil.permeability * depth**3
-    cap = soil.cavitation_coefficient * WATER_UNIT_WEIGHT * (deck.seabed.water_depth + 10.3) * depth**2
+    cap = (
+        soil.cavitation_coefficient
+        * WATER_UNIT_WEIGHT
+        * (deck.seabed.water_depth + 10.3)
+        * depth**2
+    )
     return static + 1.0 / (1.0 / darcy + 1.0 / cap)
 
 
@@ -67,7 +72,9 @@ def closed_form(scenario, steady):
     bridle = config.body.point(geometry.tow_point)
     lever = depth / 3.0
     forward = config.body.rotation[:, 0] / np.linalg.norm(config.body.rotation[:2, 0])
-    share_point = tip + np.array([-lever / math.tan(deck.plough.share.penetration_angle) * forward[0], 0, lever])
+    share_point = tip + np.array(
+        [-lever / math.tan(deck.plough.share.penetration_angle) * forward[0], 0, lever]
+    )
     towline = steady.vessel_position - bridle
     psi = math.atan2(towline[2], towline[0])
     weights = [
@@ -100,7 +107,8 @@ def closed_form(scenario, steady):
         [
             horizontal,
             weight_total + vertical,
-            -moment(share_point, -horizontal, -vertical) - sum(moment(p, 0.0, -w) for w, p in weights),
+            -moment(share_point, -horizontal, -vertical)
+            - sum(moment(p, 0.0, -w) for w, p in weights),
         ]
     )
     skids_total, heel_force, tension = np.linalg.solve(matrix, rhs)
@@ -141,7 +149,10 @@ def test_steady_state_matches_hand_statics(statics):
     joint = steady.skid_arm_joint_force[0]
     pitch = steady.pitch
     joint_world = np.array(
-        [joint[0] * math.cos(pitch) - joint[2] * math.sin(pitch), joint[0] * math.sin(pitch) + joint[2] * math.cos(pitch)]
+        [
+            joint[0] * math.cos(pitch) - joint[2] * math.sin(pitch),
+            joint[0] * math.sin(pitch) + joint[2] * math.cos(pitch),
+        ]
     )
     assert joint_world == pytest.approx(on_arm, rel=0.01)
 
@@ -189,7 +200,9 @@ def seed_equation_1(steady, scenario):
     l_cm, alpha = np.linalg.norm(cg), from_down_vertical(cg)
     l_c, l_d = np.linalg.norm(arm_pin), np.linalg.norm(frame_pin)
     gamma = math.acos(arm_pin @ frame_pin / (l_c * l_d))
-    numerator = f_y * l_a * (math.sin(beta) - mu_s * math.cos(beta)) - weight * l_cm * math.sin(alpha)
+    numerator = f_y * l_a * (math.sin(beta) - mu_s * math.cos(beta)) - weight * l_cm * math.sin(
+        alpha
+    )
     return numerator / (l_c * math.sin(math.atan(math.sin(gamma) / (l_c / l_d - math.cos(gamma)))))
 
 
@@ -197,7 +210,9 @@ def seed_equation_1(steady, scenario):
 def test_depth_cylinder_thrust_equals_seed_equation_1(depth):
     scenario = point_contact_scenario(**{"control.target_depth": depth})
     steady = ploughsim.steady_state(scenario)
-    assert steady.depth_cylinder_force[0] == pytest.approx(seed_equation_1(steady, scenario), rel=0.01)
+    assert steady.depth_cylinder_force[0] == pytest.approx(
+        seed_equation_1(steady, scenario), rel=0.01
+    )
 
 
 def test_lumped_form_with_horizontal_towline():

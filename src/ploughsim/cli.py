@@ -44,7 +44,9 @@ def _summary_table(summary: dict) -> str:
     )
     lines.append(f"  energy balance error: {summary['energy_balance_error']:.2%}")
     for event in summary["events"]:
-        lines.append(f"  event {event['kind']} at t = {event['time']:.2f} s, {event['distance']:.2f} m")
+        lines.append(
+            f"  event {event['kind']} at t = {event['time']:.2f} s, {event['distance']:.2f} m"
+        )
     return "\n".join(lines)
 
 
@@ -120,9 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     commands.add_parser("presets", help="list plough and soil presets").set_defaults(
         handler=_presets
     )
-    commands.add_parser("schema", help="print the deck's JSON Schema").set_defaults(
-        handler=_schema
-    )
+    commands.add_parser("schema", help="print the deck's JSON Schema").set_defaults(handler=_schema)
     arguments = parser.parse_args(argv)
     return arguments.handler(arguments)
 

@@ -78,7 +78,12 @@ def build_dataset(scenario, rows, trench, events, termination, settings) -> xr.D
         )
         data_vars[name] = (("time", *dims), values, {"units": units, "long_name": long_name})
     mechanical = (
-        np.array([row["energy_potential"] + row["energy_kinetic"] + row["energy_elastic"] for row in kept])
+        np.array(
+            [
+                row["energy_potential"] + row["energy_kinetic"] + row["energy_elastic"]
+                for row in kept
+            ]
+        )
         if kept
         else np.array([])
     )
@@ -86,16 +91,25 @@ def build_dataset(scenario, rows, trench, events, termination, settings) -> xr.D
         work = data_vars["energy_towline_work"][1]
         dissipated = sum(
             data_vars[k][1]
-            for k in ("energy_soil_dissipation", "energy_friction_dissipation", "energy_damping_dissipation")
+            for k in (
+                "energy_soil_dissipation",
+                "energy_friction_dissipation",
+                "energy_damping_dissipation",
+            )
         )
         with np.errstate(divide="ignore", invalid="ignore"):
-            error = np.where(work > 0, (work - dissipated - (mechanical - mechanical[0])) / work, 0.0)
+            error = np.where(
+                work > 0, (work - dissipated - (mechanical - mechanical[0])) / work, 0.0
+            )
     else:
         error = np.array([])
     data_vars["energy_balance_error"] = (
         ("time",),
         error,
-        {"units": "1", "long_name": "towline work less dissipation less change of energy, over work"},
+        {
+            "units": "1",
+            "long_name": "towline work less dissipation less change of energy, over work",
+        },
     )
     floor = trench.floor
     stations = trench.distance

@@ -48,7 +48,9 @@ class Recorder:
         model, engine = self.model, self.engine
         config = state.configuration
         tip = config.body.position
-        coordinates = np.concatenate([p.position for p in (config.body, config.frame, *config.arms)])
+        coordinates = np.concatenate(
+            [p.position for p in (config.body, config.frame, *config.arms)]
+        )
         if not np.all(np.isfinite(coordinates)):
             self.termination = f"diverged: non-finite state at t = {state.time:.3f} s"
             return False
@@ -92,7 +94,10 @@ class Recorder:
             potential += data.submerged_weight * (pose.position[2] + lever[2])
             velocity = motion.of_point(lever)
             omega_local = pose.rotation.T @ motion.angular_velocity
-            kinetic += 0.5 * data.mass * velocity @ velocity + 0.5 * omega_local @ data.inertia @ omega_local
+            kinetic += (
+                0.5 * data.mass * velocity @ velocity
+                + 0.5 * omega_local @ data.inertia @ omega_local
+            )
 
         tow = np.asarray(parts["tow_force_vector"])
         friction = float(sum(parts["skid_friction_force"]) + parts["heel_friction_force"])
@@ -112,7 +117,9 @@ class Recorder:
                 "tow_angle": math.degrees(math.atan2(tow[2], math.hypot(tow[0], tow[1]))),
                 "skid_normal_force": list(parts["skid_normal_force"]),
                 "skid_friction_force": list(parts["skid_friction_force"]),
-                "skid_arm_joint_force": [config.body.rotation.T @ f for f in state.hinge_forces_world],
+                "skid_arm_joint_force": [
+                    config.body.rotation.T @ f for f in state.hinge_forces_world
+                ],
                 "depth_cylinder_force": list(parts["depth_cylinder_force"]),
                 "depth_cylinder_length": list(parts["depth_cylinder_length"]),
                 "steering_cylinder_force": list(parts["steering_cylinder_force"]),
@@ -120,7 +127,8 @@ class Recorder:
                 "soil_force_friction": friction,
                 "soil_force_static": float(parts["soil_force_static"]),
                 "soil_force_rate": float(parts["soil_force_rate"]),
-                "soil_force_total": friction + float(parts["soil_force_static"] + parts["soil_force_rate"]),
+                "soil_force_total": friction
+                + float(parts["soil_force_static"] + parts["soil_force_rate"]),
                 "heel_normal_force": float(parts["heel_normal_force"]),
                 "energy_towline_work": self._works[0],
                 "energy_soil_dissipation": self._works[1],
@@ -152,7 +160,9 @@ class Recorder:
             )
             return False
         if speed > RUNAWAY_SPEED_FACTOR * model.speed + 1.0:
-            self.termination = f"diverged: runaway motion ({speed:.2f} m/s) at t = {state.time:.3f} s"
+            self.termination = (
+                f"diverged: runaway motion ({speed:.2f} m/s) at t = {state.time:.3f} s"
+            )
             return False
         return True
 
@@ -203,5 +213,7 @@ def simulate(scenario: Scenario, progress: bool = False) -> Results:
         recorder.termination = f"diverged: {failure}"
     elif recorder.termination == "completed":
         recorder(engine.state(engine.current_time()))
-    dataset = build_dataset(scenario, recorder.rows, trench, recorder.events, recorder.termination, settings)
+    dataset = build_dataset(
+        scenario, recorder.rows, trench, recorder.events, recorder.termination, settings
+    )
     return Results(dataset, steady)

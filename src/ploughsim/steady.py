@@ -101,15 +101,17 @@ def _body_jacobians(model: PloughModel, q: np.ndarray) -> tuple[np.ndarray, np.n
             )
         ):
             linear[body, :, j] = (pose_plus.position - pose_minus.position) / (2 * _STEP)
-            angular[body, :, j] = small_rotation_vector(pose_plus.rotation @ pose_minus.rotation.T) / (
-                2 * _STEP
-            )
+            angular[body, :, j] = small_rotation_vector(
+                pose_plus.rotation @ pose_minus.rotation.T
+            ) / (2 * _STEP)
     return linear, angular
 
 
 def generalised_forces(loads: LoadSet, linear: np.ndarray, angular: np.ndarray) -> np.ndarray:
     """Q_j = sum over bodies of F . dp/dq_j + tau . dtheta/dq_j."""
-    return np.einsum("bi,bij->j", loads.force, linear) + np.einsum("bi,bij->j", loads.torque, angular)
+    return np.einsum("bi,bij->j", loads.force, linear) + np.einsum(
+        "bi,bij->j", loads.torque, angular
+    )
 
 
 def _initial_guess(model: PloughModel, vessel: np.ndarray) -> np.ndarray:
@@ -132,8 +134,10 @@ def _initial_guess(model: PloughModel, vessel: np.ndarray) -> np.ndarray:
         def shoe_below_bed(angle: float, side: int = side) -> float:
             trial = q.copy()
             trial[7 + side] = angle
-            centre = configuration(model.geometry, trial).arms[side].point(
-                model.geometry.shoe_centres[side]
+            centre = (
+                configuration(model.geometry, trial)
+                .arms[side]
+                .point(model.geometry.shoe_centres[side])
             )
             return centre[2] - model.seabed.height(centre[0], centre[1]) + shoe_sinkage
 
@@ -218,7 +222,13 @@ def steady_state(scenario: Scenario, model: PloughModel | None = None) -> Steady
         q, command = unknowns[:9], unknowns[9]
         config = configuration(model.geometry, q)
         loads = evaluate_loads(
-            model, config, motions, steady_floor(model, config), (command, command), vessel, motions[0].velocity * 0
+            model,
+            config,
+            motions,
+            steady_floor(model, config),
+            (command, command),
+            vessel,
+            motions[0].velocity * 0,
         )
         return loads, config
 

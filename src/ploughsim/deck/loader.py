@@ -85,9 +85,7 @@ def validate_raw(raw: dict[str, Any]) -> Deck:
             if item["type"] == "extra_forbidden":
                 message = "unknown key (not part of the deck schema; see `ploughsim schema`)"
             elif item["type"] == "union_tag_invalid":
-                message = (
-                    "unknown soil model; allowed: 'sand_cathie_wintgens', 'clay_undrained'"
-                )
+                message = "unknown soil model; allowed: 'sand_cathie_wintgens', 'clay_undrained'"
             location = _format_location(tuple(item["loc"]))
             key, separator, rest = message.partition(": ")
             if separator and "." in key and " " not in key:
@@ -115,7 +113,9 @@ class Scenario:
     _canonical: str = field(default="", repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        canonical = json.dumps(self.deck.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
+        canonical = json.dumps(
+            self.deck.model_dump(mode="json"), sort_keys=True, separators=(",", ":")
+        )
         object.__setattr__(self, "_canonical", canonical)
 
     @property

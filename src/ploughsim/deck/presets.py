@@ -16,7 +16,9 @@ PRESET_KINDS = ("ploughs", "soils")
 def preset_names(kind: str) -> list[str]:
     """Names of the presets of one kind (``"ploughs"`` or ``"soils"``), sorted."""
     folder = resources.files("ploughsim") / "presets" / kind
-    return sorted(p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml"))
+    return sorted(
+        p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml")
+    )
 
 
 def load_preset(kind: str, name: str) -> dict[str, Any]:

@@ -29,7 +29,6 @@ from ploughsim.deck.quantities import (
     NonNegativeLength,
     Permeability,
     Point,
-    Pressure,
     Stiffness,
     UnitWeight,
     Velocity,
@@ -230,7 +229,9 @@ class Towline(Section):
         if self.kind in ("elastic", "catenary") and self.axial_stiffness is None:
             raise ValueError(f"axial_stiffness (EA, > 0 N) is required for kind = {self.kind!r}")
         if self.kind == "catenary" and self.submerged_weight_per_length <= 0.0:
-            raise ValueError("submerged_weight_per_length must be greater than 0 N/m for a catenary")
+            raise ValueError(
+                "submerged_weight_per_length must be greater than 0 N/m for a catenary"
+            )
         return self
 
 

@@ -31,7 +31,6 @@ from exudyn.utilities import (
     RigidBodyInertia,
 )
 
-from ploughsim.model.assembly import PloughModel
 from ploughsim.model.geometry import Configuration, Pose
 from ploughsim.model.loads import BodyMotion
 from ploughsim.model.rotations import rotation_from_xyz_angles, rotation_x
@@ -78,9 +77,7 @@ class EngineState:
 def _body_load_function(evaluate: Callable):
     """Wrap an element's ``evaluate(position, rotation, velocity, angular_velocity)``."""
 
-    def user_function(
-        mbs, t, item, displacement, rotation, velocity, angular_velocity, *unused
-    ):
+    def user_function(mbs, t, item, displacement, rotation, velocity, angular_velocity, *unused):
         load = evaluate(
             np.asarray(displacement),
             rotation_from_xyz_angles(rotation),

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ploughsim.model.contact import FRICTION_REGULARISATION_SPEED, point_contact
+from ploughsim.model.contact import point_contact
 from ploughsim.model.seabed import Seabed
 from ploughsim.model.soil import SoilModel
 
@@ -190,7 +190,9 @@ class HeelAndShare:
             - np.array([0.0, 0.0, resistance.vertical])
         )
         lever = max(depth, 0.0) / 3.0
-        application = -lever / math.tan(self.penetration_angle) * forward + np.array([0.0, 0.0, lever])
+        application = -lever / math.tan(self.penetration_angle) * forward + np.array(
+            [0.0, 0.0, lever]
+        )
         application_velocity = velocity + np.cross(angular_velocity, application)
         heel.force += share_force
         heel.torque += np.cross(application, share_force)

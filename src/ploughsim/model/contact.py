@@ -2,7 +2,7 @@ r"""Point contact laws for skid shoes and the share heel.
 
 Normal law (penalty with damping, no adhesion):
 
-.. math:: N = \max\left(0,\; k\,\delta + c\,\dot\delta\right)\ \text{if}\ \delta > 0,\ \text{else}\ 0
+.. math:: N = \max(0,\; k\,\delta + c\,\dot\delta)\ \text{if}\ \delta > 0,\ \text{else}\ 0
 
 with penetration :math:`\delta` along the surface normal [m]. Tangential law
 (regularised, anisotropic Coulomb) in the contact's own axes (along and across the shoe):

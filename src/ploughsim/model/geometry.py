@@ -191,7 +191,11 @@ def depth_cylinder_length(geometry: MechanismGeometry, side: int, arm_angle: flo
     return float(np.linalg.norm(geometry.depth_cylinder_frame_pins[side] - arm_pin))
 
 
-def steering_cylinder_length(geometry: MechanismGeometry, side: int, steering_angle: float) -> float:
+def steering_cylinder_length(
+    geometry: MechanismGeometry, side: int, steering_angle: float
+) -> float:
     """Pin-to-pin length of a steering cylinder at a steering angle [m] (body-relative)."""
-    frame_pin = geometry.pivot + rotation_z(steering_angle) @ geometry.steering_cylinder_frame_pins[side]
+    frame_pin = (
+        geometry.pivot + rotation_z(steering_angle) @ geometry.steering_cylinder_frame_pins[side]
+    )
     return float(np.linalg.norm(frame_pin - geometry.steering_cylinder_body_pins[side]))

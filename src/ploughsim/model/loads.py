@@ -95,11 +95,16 @@ def evaluate_loads(
 
     for body, data in enumerate((geometry.body, geometry.frame, *geometry.arms)):
         pose = poses[body]
-        loads.add(body, pose, pose.point(data.centre_of_gravity), np.array([0, 0, -data.submerged_weight]))
+        loads.add(
+            body, pose, pose.point(data.centre_of_gravity), np.array([0, 0, -data.submerged_weight])
+        )
 
     for side, arm in enumerate((ARM_PORT, ARM_STARBOARD)):
         shoe = model.shoes[side].evaluate(
-            poses[arm].position, poses[arm].rotation, motions[arm].velocity, motions[arm].angular_velocity
+            poses[arm].position,
+            poses[arm].rotation,
+            motions[arm].velocity,
+            motions[arm].angular_velocity,
         )
         loads.force[arm] += shoe.force
         loads.torque[arm] += shoe.torque
@@ -111,11 +116,21 @@ def evaluate_loads(
 
     body_pose = poses[BODY]
     soil = model.heel_and_share.evaluate(
-        body_pose.position, body_pose.rotation, motions[BODY].velocity, motions[BODY].angular_velocity, floor
+        body_pose.position,
+        body_pose.rotation,
+        motions[BODY].velocity,
+        motions[BODY].angular_velocity,
+        floor,
     )
     loads.force[BODY] += soil.force
     loads.torque[BODY] += soil.torque
-    for key in ("share_depth", "soil_force_static", "soil_force_rate", "share_vertical_force", "soil_power"):
+    for key in (
+        "share_depth",
+        "soil_force_static",
+        "soil_force_rate",
+        "share_vertical_force",
+        "soil_power",
+    ):
         parts[key] = soil.parts[key]
     parts["heel_normal_force"] = soil.parts["normal_force"]
     parts["heel_friction_force"] = soil.parts["friction_force"]
@@ -157,7 +172,9 @@ def evaluate_loads(
     bridle = body_pose.position + bridle_arm
     bridle_velocity = motions[BODY].of_point(bridle_arm)
     if hasattr(model.towline, "tension"):
-        tow = model.towline.force_on_plough(bridle, bridle_velocity, vessel_position, vessel_velocity)
+        tow = model.towline.force_on_plough(
+            bridle, bridle_velocity, vessel_position, vessel_velocity
+        )
         tow_vessel = np.linalg.norm(tow)
         elastic_energy += model.towline.stored_energy(bridle, vessel_position)
     else:

@@ -45,5 +45,7 @@ class Seabed:
 
     def normal(self, x, y) -> np.ndarray:
         """Unit upward normal of the bed at (x, y) [-]."""
-        gradient = np.array([-math.tan(self.longitudinal_slope), -math.tan(self.transverse_slope), 1.0])
+        gradient = np.array(
+            [-math.tan(self.longitudinal_slope), -math.tan(self.transverse_slope), 1.0]
+        )
         return gradient / np.linalg.norm(gradient)

@@ -90,7 +90,10 @@ class SandCathieWintgensModel:
             rate = darcy * cap / (darcy + cap) if cap > 0.0 else darcy
         forward = static + rate
         return ShareResistance(
-            static, rate, self.vertical_force_ratio * forward, self.lateral_resistance_ratio * static
+            static,
+            rate,
+            self.vertical_force_ratio * forward,
+            self.lateral_resistance_ratio * static,
         )
 
 
@@ -114,7 +117,10 @@ class ClayUndrainedModel:
         rate = static * self.rate_factor_per_log_cycle * math.log10(ratio)
         forward = static + rate
         return ShareResistance(
-            static, rate, self.vertical_force_ratio * forward, self.lateral_resistance_ratio * static
+            static,
+            rate,
+            self.vertical_force_ratio * forward,
+            self.lateral_resistance_ratio * static,
         )
 
 
