@@ -106,7 +106,9 @@ class ExudynPlough:
         Trench floor elevation function ``floor(x, y)`` used by the heel contact.
     """
 
-    def __init__(self, model, initial, depth_cylinder_commands, vessel_start, floor, settings):
+    def __init__(
+        self, model, initial, depth_cylinder_commands, vessel_start, floor, settings, bare=None
+    ):
         from ploughsim.model.geometry import configuration
 
         self.model = model
@@ -192,6 +194,10 @@ class ExudynPlough:
                 )
             )
 
+        if bare is not None:
+            self._add_bare_loads(bare, start, ground_point, point_marker)
+            mbs.Assemble()
+            return
         zero6 = np.zeros((6, 6))
         for side, arm in enumerate((arm_port, arm_starboard)):
             mbs.AddObject(
@@ -234,6 +240,56 @@ class ExudynPlough:
             )
         )
         mbs.Assemble()
+
+    def _add_bare_loads(self, steady, start, ground_point, point_marker) -> None:
+        """Benchmark reference: the same bodies and joints with engine-native loads only.
+
+        Linear springs at every contact point (stiffness and damping of the real
+        contacts, pre-loaded to the steady normal force so the plough stays upright, and
+        travelling with the plough) and constant share and tow forces; no user function.
+        """
+        mbs, geometry, model = self.mbs, self.model.geometry, self.model
+        from exudyn.utilities import LoadForceVector
+
+        owners = [
+            (self.bodies[2 + side], geometry.shoe_points[side], model.shoes[side])
+            for side in range(2)
+        ]
+        owners.append((self.bodies[0], geometry.heel_points, model.heel_and_share))
+        poses = [start.arms[0], start.arms[1], start.body]
+        normal_forces = [*steady.skid_normal_force, steady.heel_normal_force]
+        for (owner, points, element), pose, normal in zip(
+            owners, poses, normal_forces, strict=True
+        ):
+            count = len(points)
+            stiffness = (
+                element.stiffness if hasattr(element, "stiffness") else element.heel_stiffness
+            ) / count
+            damping = (
+                element.damping if hasattr(element, "damping") else element.heel_damping
+            ) / count
+            for local in points:
+                anchor = pose.point(local)
+                marker = point_marker(owner, local)
+                # Springs in y and z only (a spring in x would hold the plough back); with
+                # constant drag this keeps the stiffness structure of the real contacts.
+                mbs.AddObject(
+                    ObjectConnectorCartesianSpringDamper(
+                        markerNumbers=[ground_point, marker],
+                        stiffness=[0.0, stiffness, stiffness],
+                        damping=[0.0, damping, damping],
+                        offset=[0.0, anchor[1], anchor[2] + normal / count / stiffness],
+                    )
+                )
+        share_marker = mbs.AddMarker(
+            MarkerBodyPosition(bodyNumber=self.bodies[0], localPosition=[0, 0, 0])
+        )
+        tow_marker = mbs.AddMarker(
+            MarkerBodyPosition(bodyNumber=self.bodies[0], localPosition=list(geometry.tow_point))
+        )
+        tow = np.asarray(steady.tow_force_vector)
+        mbs.AddLoad(LoadForceVector(markerNumber=tow_marker, loadVector=list(tow)))
+        mbs.AddLoad(LoadForceVector(markerNumber=share_marker, loadVector=[-tow[0], 0.0, 0.0]))
 
     def vessel_position(self, time: float) -> np.ndarray:
         """Vessel tow point at ``time`` [m]."""
