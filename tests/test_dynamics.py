@@ -53,3 +53,23 @@ def test_halving_the_time_step_changes_steady_tow_force_little():
         assert results.completed
         forces.append(float(results.data.tow_force.isel(time=slice(-100, None)).mean()))
     assert forces[1] == pytest.approx(forces[0], rel=0.005)
+
+
+def test_catenary_towline_runs_and_keeps_its_steady_tension():
+    """MoorPy catenary (tabulated in the time domain): with line lying on the seabed at
+    the plough, the pull there is horizontal and the vessel end carries the extra
+    w * (suspended length) vertically, so its tension is higher."""
+    scenario = ploughsim.load_scenario("examples/flat_sand.toml").with_changes(
+        {
+            "solver.duration": 5.0,
+            "towline.kind": "catenary",
+            "towline.length": 300.0,
+            "towline.submerged_weight_per_length": 2000.0,
+        }
+    )
+    results = ploughsim.simulate(scenario)
+    assert results.completed
+    steady = results.steady
+    assert abs(steady.tow_angle) < 1e-9
+    assert steady.tow_force_vessel > steady.tow_force
+    assert float(results.data.tow_force[-1]) == pytest.approx(steady.tow_force, rel=0.005)
