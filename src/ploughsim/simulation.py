@@ -66,7 +66,7 @@ class Recorder:
         )
         parts = loads.parts
         roll, pitch, yaw = attitude_from_rotation(config.body.rotation)
-        frame_roll, frame_pitch, frame_yaw = attitude_from_rotation(config.frame.rotation)
+        frame_yaw = attitude_from_rotation(config.frame.rotation)[2]
         if self._start_x is None:
             self._start_x = tip[0]
         distance = tip[0] - self._start_x
@@ -139,7 +139,6 @@ class Recorder:
                 "energy_elastic": float(parts["elastic_energy"]),
             }
         )
-        del frame_roll, frame_pitch
         if self.progress is not None and len(self.rows) % 50 == 0:
             self.progress.update(50)
 

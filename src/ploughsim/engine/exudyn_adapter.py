@@ -151,6 +151,17 @@ class ExudynPlough:
         def point_marker(owner, local):
             return mbs.AddMarker(MarkerBodyPosition(bodyNumber=owner, localPosition=list(local)))
 
+        def add_cylinder(first, second, cylinder, commanded_length):
+            # A servo-held cylinder: Exudyn's spring-damper with the command as rest length.
+            mbs.AddObject(
+                ObjectConnectorSpringDamper(
+                    markerNumbers=[point_marker(*first), point_marker(*second)],
+                    stiffness=cylinder.stiffness,
+                    damping=cylinder.damping,
+                    referenceLength=commanded_length,
+                )
+            )
+
         mbs.AddObject(
             ObjectJointRevoluteZ(
                 markerNumbers=[rigid_marker(body, geometry.pivot), rigid_marker(frame, [0, 0, 0])]
@@ -170,28 +181,18 @@ class ExudynPlough:
                     )
                 )
             )
-            mbs.AddObject(
-                ObjectConnectorSpringDamper(
-                    markerNumbers=[
-                        point_marker(frame, geometry.depth_cylinder_frame_pins[side]),
-                        point_marker(arm, geometry.depth_cylinder_arm_pins[side]),
-                    ],
-                    stiffness=model.depth_cylinder.stiffness,
-                    damping=model.depth_cylinder.damping,
-                    referenceLength=depth_cylinder_commands[side],
-                )
+            add_cylinder(
+                (frame, geometry.depth_cylinder_frame_pins[side]),
+                (arm, geometry.depth_cylinder_arm_pins[side]),
+                model.depth_cylinder,
+                depth_cylinder_commands[side],
             )
         for side, command in enumerate(model.steering_cylinder_commanded_lengths()):
-            mbs.AddObject(
-                ObjectConnectorSpringDamper(
-                    markerNumbers=[
-                        point_marker(body, geometry.steering_cylinder_body_pins[side]),
-                        point_marker(frame, geometry.steering_cylinder_frame_pins[side]),
-                    ],
-                    stiffness=model.steering_cylinder.stiffness,
-                    damping=model.steering_cylinder.damping,
-                    referenceLength=command,
-                )
+            add_cylinder(
+                (body, geometry.steering_cylinder_body_pins[side]),
+                (frame, geometry.steering_cylinder_frame_pins[side]),
+                model.steering_cylinder,
+                command,
             )
 
         if bare is not None:
