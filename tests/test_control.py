@@ -377,10 +377,17 @@ def test_estimated_depth_hand_values(model) -> None:
     geometry = model.geometry
     # Arm at its drawn angle, level body: hinge 4.5 m up, shoe 2.5 m below it.
     assert estimated_share_depth(geometry, 0.0, 0.0) == pytest.approx(2.0, abs=1e-12)
-    # Nose up by theta: the shoe's rear end (x = 18.95 - 1.5 m, 2 m up) bears.
+    # Nose up by theta: the pivoting shoe lies level, its sole centre (x = 18.95 m, 2 m
+    # up) on the bed.
     theta = 0.05
-    expected = (18.95 - 1.5) * math.sin(theta) + 2.0 * math.cos(theta)
+    expected = 18.95 * math.sin(theta) + 2.0 * math.cos(theta)
     assert estimated_share_depth(geometry, theta, 0.0) == pytest.approx(expected, abs=1e-12)
+    # A shoe fixed to its arm tilts with the body: its rear end (x = 18.95 - 1.5 m) bears.
+    rigid = PloughModel.from_scenario(
+        model.scenario.with_changes({"plough.skids.shoe_mount": "rigid"})
+    ).geometry
+    expected = (18.95 - 1.5) * math.sin(theta) + 2.0 * math.cos(theta)
+    assert estimated_share_depth(rigid, theta, 0.0) == pytest.approx(expected, abs=1e-12)
     # Level body: the arm angle that the model's own level-bed search gives for 2.0 m.
     assert model.arm_angle_for_depth(0, 2.0) == pytest.approx(0.0, abs=1e-12)
 
@@ -390,17 +397,20 @@ def test_estimated_depth_hand_values(model) -> None:
 def test_estimated_depth_equals_the_true_depth_on_a_flat_bed(model, pitch, arm) -> None:
     """Place the plough anywhere, any heading, shoes on the bed: estimate = true depth."""
     geometry = model.geometry
-    q = np.array([37.0, -4.0, 0.0, 0.0, pitch, 0.3, 0.0, arm, arm])
+    # the pivoting shoes lie flat: their pitch on the pin cancels the arm's and the body's
+    level = pitch - arm  # body pitch nose up, arm and shoe angles nose down
+    q = np.array([37.0, -4.0, 0.0, 0.0, pitch, 0.3, 0.0, arm, arm, level, level])
     lowest = min(
-        configuration(geometry, q).arms[s].point(geometry.shoe_points[s])[:, 2].min()
+        configuration(geometry, q).shoes[s].point(geometry.shoe_points[s])[:, 2].min()
         for s in range(2)
     )
     q[2] = model.seabed.height(0.0, 0.0) - lowest  # lower the plough onto the bed
     config = configuration(geometry, q)
     for side in range(2):
-        points = config.arms[side].point(geometry.shoe_points[side])
+        points = config.shoes[side].point(geometry.shoe_points[side])
         bed = np.array([model.seabed.height(px, py) for px, py, _ in points])
         assert (points[:, 2] - bed).min() == pytest.approx(0.0, abs=1e-12)  # touching
+        assert (points[:, 2] - bed).max() == pytest.approx(0.0, abs=1e-12)  # flat
     true_depth = model.heel_and_share.share_depth(config.body.position)
     assert estimated_share_depth(geometry, pitch, arm) == pytest.approx(true_depth, abs=1e-12)
     length = depth_cylinder_length(geometry, 0, arm)
@@ -414,8 +424,9 @@ def test_estimate_and_reference_length_match_the_steady_tow(model) -> None:
     steady = ploughsim.steady_state(model.scenario, model)
     geometry = model.geometry
     skids = model.scenario.deck.plough.skids
-    # Only the front contact point of each shoe bears (the shoe is tilted nose down).
-    sinkage = steady.skid_normal_force[0] / (skids.contact_stiffness / skids.shoe_contact_points)
+    # The pivoting shoe lies flat: it sinks by its normal force over its whole stiffness.
+    sinkage = steady.skid_normal_force[0] / skids.contact_stiffness
+    assert steady.skid_sinkage[0] == pytest.approx(sinkage, rel=1e-9)
     estimate = estimated_share_depth(
         geometry, steady.pitch, steady.coordinates[7], shoe_sinkage=sinkage
     )

@@ -81,11 +81,7 @@ def closed_form(scenario, steady):
     psi = math.atan2(towline[2], towline[0])
     weights = [
         (data.submerged_weight, pose.point(data.centre_of_gravity))
-        for data, pose in zip(
-            (geometry.body, geometry.frame, *geometry.arms),
-            (config.body, config.frame, *config.arms),
-            strict=True,
-        )
+        for data, pose in zip(geometry.bodies, config.poses, strict=True)
     ]
 
     def moment(point, fx, fz):  # about the share tip, y component: r_z F_x - r_x F_z
@@ -118,7 +114,8 @@ def closed_form(scenario, steady):
     # Port arm: moments about its hinge give the cylinder thrust, the sum the hinge force.
     normal = skids_total / 2.0
     hinge = config.arms[0].position
-    arm_weight, arm_cg = weights[2]
+    # the port arm with its shoe (on its pin, which the contact resultant passes through)
+    arm_weight, arm_cg = skid_assembly_weight(weights[2], weights[4])
     frame_pin = config.frame.point(geometry.depth_cylinder_frame_pins[0])
     arm_pin = config.arms[0].point(geometry.depth_cylinder_arm_pins[0])
     unit = (arm_pin - frame_pin) / np.linalg.norm(arm_pin - frame_pin)  # thrust on the arm
@@ -133,9 +130,18 @@ def closed_form(scenario, steady):
     return tension, normal, thrust, on_arm, psi
 
 
-@pytest.fixture(scope="module")
-def statics():
-    scenario = point_contact_scenario()
+def skid_assembly_weight(arm, shoe):
+    """Submerged weight [N] and centre of gravity [m] of an arm and its shoe together."""
+    (arm_weight, arm_cg), (shoe_weight, shoe_cg) = arm, shoe
+    total = arm_weight + shoe_weight
+    return total, (arm_weight * arm_cg + shoe_weight * shoe_cg) / total
+
+
+@pytest.fixture(scope="module", params=[1, 3], ids=["one-point shoes", "three-point shoes"])
+def statics(request):
+    # A shoe on its pin passes its contact resultant through the pin, so the statics of
+    # three points on a pivoting shoe are those of one point at the shoe centre.
+    scenario = point_contact_scenario(**{"plough.skids.shoe_contact_points": request.param})
     steady = ploughsim.steady_state(scenario)
     expected = closed_form(scenario, steady)
     results = ploughsim.simulate(scenario)
@@ -190,7 +196,14 @@ def seed_equation_1(steady, scenario):
         return math.atan2(vector[0], -vector[1])
 
     shoe = planar(config.arms[0].point(geometry.shoe_centres[0]))
-    cg = planar(config.arms[0].point(geometry.arms[0].centre_of_gravity))
+    weight, cg_world = skid_assembly_weight(
+        (
+            geometry.arms[0].submerged_weight,
+            config.arms[0].point(geometry.arms[0].centre_of_gravity),
+        ),
+        (geometry.shoes[0].submerged_weight, config.shoes[0].position),
+    )
+    cg = planar(cg_world)
     arm_pin = planar(config.arms[0].point(geometry.depth_cylinder_arm_pins[0]))
     frame_pin = planar(config.frame.point(geometry.depth_cylinder_frame_pins[0]))
     f_y = steady.skid_normal_force[0]
@@ -198,7 +211,6 @@ def seed_equation_1(steady, scenario):
     mu_s = scenario.deck.plough.skids.friction_coefficient * (
         scenario.deck.vessel.speed / math.hypot(scenario.deck.vessel.speed, 0.005)
     )
-    weight = geometry.arms[0].submerged_weight
     l_cm, alpha = np.linalg.norm(cg), from_down_vertical(cg)
     l_c, l_d = np.linalg.norm(arm_pin), np.linalg.norm(frame_pin)
     gamma = math.acos(arm_pin @ frame_pin / (l_c * l_d))

@@ -41,6 +41,18 @@ VARIABLES: dict[str, tuple[str, str, tuple[str, ...]]] = {
         "force of each skid arm on the steering frame at its hinge, body frame",
         ("skid", "component"),
     ),
+    "shoe_pin_force": (
+        "N",
+        "force of each skid shoe on its arm at the shoe pin, body frame",
+        ("skid", "component"),
+    ),
+    "shoe_pitch": (
+        "degree",
+        "skid shoe pitch on its pin relative to the arm, nose down positive",
+        ("skid",),
+    ),
+    "skid_sinkage": ("m", "penetration of each shoe's deepest point into the seabed", ("skid",)),
+    "heel_sinkage": ("m", "penetration of the heel's deepest point into the trench floor", ()),
     "depth_cylinder_force": ("N", "depth-cylinder thrust (compression positive)", ("skid",)),
     "depth_cylinder_length": ("m", "depth-cylinder pin-to-pin length", ("skid",)),
     "steering_cylinder_force": (

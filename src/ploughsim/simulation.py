@@ -77,7 +77,7 @@ class Recorder:
         model, engine = self.model, self.engine
         config = state.configuration
         tip = config.body.position
-        positions = [p.position for p in (config.body, config.frame, *config.arms)]
+        positions = [p.position for p in config.poses]
         if not np.all(np.isfinite(np.concatenate(positions))):
             self.termination = f"diverged: non-finite state at t = {state.time:.3f} s"
             return False
@@ -138,12 +138,7 @@ class Recorder:
         self._last_powers = powers
         potential = kinetic = 0.0
         geometry = model.geometry
-        for pose, motion, data in zip(
-            (config.body, config.frame, *config.arms),
-            state.motions,
-            (geometry.body, geometry.frame, *geometry.arms),
-            strict=True,
-        ):
+        for pose, motion, data in zip(config.poses, state.motions, geometry.bodies, strict=True):
             lever = pose.rotation @ data.centre_of_gravity
             potential += data.submerged_weight * (pose.position[2] + lever[2])
             velocity = motion.of_point(lever)
@@ -174,6 +169,10 @@ class Recorder:
                 "skid_arm_joint_force": [
                     config.body.rotation.T @ f for f in state.hinge_forces_world
                 ],
+                "shoe_pin_force": [config.body.rotation.T @ f for f in state.shoe_pin_forces_world],
+                "shoe_pitch": [math.degrees(p) for p in parts["shoe_pitch"]],
+                "skid_sinkage": list(parts["skid_sinkage"]),
+                "heel_sinkage": float(parts["heel_sinkage"]),
                 "depth_cylinder_force": list(parts["depth_cylinder_force"]),
                 "depth_cylinder_length": list(parts["depth_cylinder_length"]),
                 "steering_cylinder_force": list(parts["steering_cylinder_force"]),

@@ -5,12 +5,16 @@ velocity-dependent laws (friction, soil rate term, damping) are evaluated at tha
 and the problem is one of static equilibrium of the same mechanism under the same force
 laws as the time-domain model (:mod:`ploughsim.model.loads`).
 
-Unknowns: the nine generalised coordinates of :mod:`ploughsim.model.geometry` and the
+Unknowns: the generalised coordinates of :mod:`ploughsim.model.geometry` (eleven with
+pivoting shoes; nine when the shoe pitch is held, see
+:attr:`~ploughsim.model.geometry.MechanismGeometry.shoe_pitch_is_free`) and the
 commanded depth-cylinder length (the depth servo's set point, equal on both sides).
-Equations: the nine generalised forces vanish (virtual work, Jacobians by central
+Equations: the generalised forces vanish (virtual work, Jacobians by central
 differences of the forward kinematics) and the share depth equals the target. In steady
 state the trench floor under the heel is at the tip's own depth (the tip cut it).
-The vessel tow point is fixed ahead at a layback chosen from the towline's length.
+The vessel tow point is ahead at a layback chosen from the towline's length and moves
+at the tow speed like the plough, so the towline's damping sees no closing rate and the
+time-domain run starts in the same equilibrium.
 """
 
 from __future__ import annotations
@@ -22,8 +26,21 @@ from scipy.optimize import brentq
 
 from ploughsim.deck.loader import Scenario
 from ploughsim.model.assembly import PloughModel
-from ploughsim.model.geometry import Configuration, configuration, depth_cylinder_length
-from ploughsim.model.loads import ARM_PORT, ARM_STARBOARD, BodyMotion, LoadSet, evaluate_loads
+from ploughsim.model.geometry import (
+    COORDINATE_COUNT,
+    SHOE_PITCH,
+    Configuration,
+    configuration,
+    depth_cylinder_length,
+)
+from ploughsim.model.loads import (
+    ARMS,
+    BODY_COUNT,
+    SHOES,
+    BodyMotion,
+    LoadSet,
+    evaluate_loads,
+)
 from ploughsim.model.rotations import attitude_from_rotation, small_rotation_vector
 
 _STEP = 1e-6  # finite-difference step on the generalised coordinates [m or rad]
@@ -38,8 +55,10 @@ class SteadyState:
     """Steady towing solution. Forces [N], lengths [m], angles [rad].
 
     ``skid_arm_joint_force`` is the force each skid arm puts on the steering frame at
-    its hinge, in body-frame components (x forward, y port, z up), shape (2, 3).
-    Cylinder forces are thrusts (positive in compression).
+    its hinge and ``shoe_pin_force`` the force each shoe puts on its arm at the pin, in
+    body-frame components (x forward, y port, z up), shape (2, 3). ``shoe_pitch`` is
+    relative to the arm, nose down positive. Sinkages are the deepest contact point's
+    penetration. Cylinder forces are thrusts (positive in compression).
     """
 
     coordinates: np.ndarray
@@ -58,7 +77,11 @@ class SteadyState:
     skid_friction_force: np.ndarray
     heel_normal_force: float
     heel_friction_force: float
+    heel_sinkage: float
+    skid_sinkage: np.ndarray
     skid_arm_joint_force: np.ndarray
+    shoe_pin_force: np.ndarray
+    shoe_pitch: np.ndarray
     depth_cylinder_force: np.ndarray
     depth_cylinder_length: np.ndarray
     steering_cylinder_force: np.ndarray
@@ -88,25 +111,24 @@ def steady_floor(model: PloughModel, config: Configuration):
 
 
 def _motions(speed: float) -> list[BodyMotion]:
-    return [BodyMotion(np.array([speed, 0.0, 0.0]), np.zeros(3)) for _ in range(4)]
+    return [BodyMotion(np.array([speed, 0.0, 0.0]), np.zeros(3)) for _ in range(BODY_COUNT)]
 
 
-def _body_jacobians(model: PloughModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Translational and rotational Jacobians of every body's reference point, (4, 3, 9)."""
-    linear = np.zeros((4, 3, q.size))
-    angular = np.zeros((4, 3, q.size))
-    for j in range(q.size):
+def _body_jacobians(
+    model: PloughModel, q: np.ndarray, free: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Translational and rotational Jacobians of every body's reference point.
+
+    Columns for the coordinates ``free`` (indices into q), shape (6, 3, len(free)).
+    """
+    linear = np.zeros((BODY_COUNT, 3, free.size))
+    angular = np.zeros((BODY_COUNT, 3, free.size))
+    for j, coordinate in enumerate(free):
         step = np.zeros(q.size)
-        step[j] = _STEP
+        step[coordinate] = _STEP
         plus = configuration(model.geometry, q + step)
         minus = configuration(model.geometry, q - step)
-        for body, (pose_plus, pose_minus) in enumerate(
-            zip(
-                (plus.body, plus.frame, *plus.arms),
-                (minus.body, minus.frame, *minus.arms),
-                strict=True,
-            )
-        ):
+        for body, (pose_plus, pose_minus) in enumerate(zip(plus.poses, minus.poses, strict=True)):
             linear[body, :, j] = (pose_plus.position - pose_minus.position) / (2 * _STEP)
             angular[body, :, j] = small_rotation_vector(
                 pose_plus.rotation @ pose_minus.rotation.T
@@ -138,7 +160,9 @@ def _initial_guess(model: PloughModel, vessel: np.ndarray) -> np.ndarray:
     length = deck.towline.length
     if hasattr(model.towline, "stiffness"):
         length += tow_estimate / model.towline.stiffness
-    q = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, deck.control.steering_angle, 0.0, 0.0])
+    q = np.zeros(COORDINATE_COUNT)
+    q[6] = deck.control.steering_angle
+    geometry = model.geometry
     # Place the plough, then move it back to the towline's layback and place it again
     # there: on a sloping bed the heights at the final position are what count.
     for _ in range(3):
@@ -148,17 +172,25 @@ def _initial_guess(model: PloughModel, vessel: np.ndarray) -> np.ndarray:
         q[4] = np.arctan(slope) + heel_sinkage / deck.plough.share.base_length
         for side in range(2):
 
-            def shoe_below_bed(angle: float, side: int = side) -> float:
+            def with_arm_angle(angle: float, side: int = side) -> np.ndarray:
                 trial = q.copy()
                 trial[7 + side] = angle
+                if geometry.shoe_pitch_is_free:  # the shoe lies flat on the bed at its pin
+                    pin = configuration(geometry, trial).shoes[side].position
+                    bed_slope = model.seabed.gradient(float(pin[0]), float(pin[1]))[0]
+                    # body pitch is nose up, arm and shoe angles nose down
+                    trial[SHOE_PITCH + side] = trial[4] - np.arctan(bed_slope) - angle
+                return trial
+
+            def shoe_below_bed(angle: float, side: int = side) -> float:
                 centre = (
-                    configuration(model.geometry, trial)
-                    .arms[side]
-                    .point(model.geometry.shoe_centres[side])
+                    configuration(geometry, with_arm_angle(angle, side))
+                    .shoes[side]
+                    .point(geometry.shoe_points[side].mean(axis=0))
                 )
                 return centre[2] - model.seabed.height(centre[0], centre[1]) + shoe_sinkage
 
-            q[7 + side] = _root_nearest_zero(shoe_below_bed)
+            q[:] = with_arm_angle(_root_nearest_zero(shoe_below_bed), side)
         bridle = configuration(model.geometry, q).body.point(model.geometry.tow_point)
         rise = vessel[2] - bridle[2]
         span = np.sqrt(max(length**2 - rise**2, 1.0))
@@ -204,7 +236,10 @@ def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterat
     """Newton's method with a finite-difference Jacobian and backtracking on |residual|.
 
     Plain quasi-Newton (MINPACK hybrd) stalls on the contact kinks; halving the step
-    until the residual norm falls keeps every iterate near the smooth branch.
+    until the residual norm falls keeps every iterate near the smooth branch. Where no
+    fraction of the Newton step lowers the residual (a kink makes the finite-difference
+    Jacobian point the wrong way), Levenberg-Marquardt steps of growing damping, which
+    turn towards steepest descent, are tried before giving up.
     """
     unknowns = start.copy()
     current = residual(unknowns)
@@ -217,28 +252,44 @@ def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterat
             step = np.zeros(unknowns.size)
             step[j] = 1e-7
             jacobian[:, j] = (residual(unknowns + step) - residual(unknowns - step)) / 2e-7
-        direction = np.linalg.solve(jacobian, -current)
-        # A nearly singular Jacobian (a contact or the catenary at a kink) can ask for a
-        # step of kilometres: cap it at MAXIMUM_NEWTON_STEP per unknown (m or rad), then
-        # backtrack as usual.
-        largest = float(np.max(np.abs(direction)))
-        if largest > MAXIMUM_NEWTON_STEP:
-            direction *= MAXIMUM_NEWTON_STEP / largest
-        fraction = 1.0
-        while fraction > 1e-4:
-            trial = unknowns + fraction * direction
-            try:
-                trial_residual = residual(trial)
-            except ValueError:  # a trial the laws cannot evaluate (line geometry): shorter
-                fraction *= 0.5
-                continue
-            if np.linalg.norm(trial_residual) < norm:
-                unknowns, current = trial, trial_residual
+        accepted = _first_decrease(residual, unknowns, np.linalg.solve(jacobian, -current), norm)
+        normal = jacobian.T @ jacobian
+        gradient = jacobian.T @ current
+        for damping in 10.0 ** np.arange(-3.0, 7.0):
+            if accepted is not None:
                 break
-            fraction *= 0.5
-        else:
+            levenberg = normal + damping * np.diag(np.diag(normal))
+            accepted = _first_decrease(
+                residual, unknowns, np.linalg.solve(levenberg, -gradient), norm
+            )
+        if accepted is None:
             break
+        unknowns, current = accepted
     return unknowns, current
+
+
+def _first_decrease(residual, unknowns: np.ndarray, direction: np.ndarray, norm: float):
+    """The first of the steps 1, 1/2, 1/4, ... along ``direction`` that lowers |residual|.
+
+    Returns (unknowns, residual) there, or None below a fraction of 1e-4.
+    """
+    # A nearly singular Jacobian (a contact or the catenary at a kink) can ask for a
+    # step of kilometres: cap it at MAXIMUM_NEWTON_STEP per unknown (m or rad).
+    largest = float(np.max(np.abs(direction)))
+    if largest > MAXIMUM_NEWTON_STEP:
+        direction = direction * (MAXIMUM_NEWTON_STEP / largest)
+    fraction = 1.0
+    while fraction > 1e-4:
+        trial = unknowns + fraction * direction
+        try:
+            trial_residual = residual(trial)
+        except ValueError:  # a trial the laws cannot evaluate (line geometry): shorter
+            fraction *= 0.5
+            continue
+        if np.linalg.norm(trial_residual) < norm:
+            return trial, trial_residual
+        fraction *= 0.5
+    return None
 
 
 def steady_state(scenario: Scenario, model: PloughModel | None = None) -> SteadyState:
@@ -256,10 +307,19 @@ def steady_state(scenario: Scenario, model: PloughModel | None = None) -> Steady
     motions = _motions(speed)
     target = deck.control.target_depth
     weight = model.geometry.total_submerged_weight
-    scale = np.array([weight] * 3 + [weight * 10.0] * 4 + [weight] * 2)
+    # forces, then moments about a few metres (x 10), then the arms' and shoes' moments
+    scale = np.array([weight] * 3 + [weight * 10.0] * 4 + [weight] * 4)
+    free = _free_coordinates(model)
+    start = _initial_guess(model, vessel)
+    held = start[:COORDINATE_COUNT].copy()  # the held shoe pitches (zero) stay as they are
+
+    def coordinates(unknowns: np.ndarray) -> np.ndarray:
+        q = held.copy()
+        q[free] = unknowns[:-1]
+        return q
 
     def loads_at(unknowns: np.ndarray) -> tuple[LoadSet, Configuration]:
-        q, command = unknowns[:9], unknowns[9]
+        q, command = coordinates(unknowns), unknowns[-1]
         config = configuration(model.geometry, q)
         loads = evaluate_loads(
             model,
@@ -268,17 +328,17 @@ def steady_state(scenario: Scenario, model: PloughModel | None = None) -> Steady
             steady_floor(model, config),
             (command, command),
             vessel,
-            motions[0].velocity * 0,
+            motions[0].velocity,  # the vessel tows at the plough's speed
         )
         return loads, config
 
     def residual(unknowns: np.ndarray) -> np.ndarray:
         loads, _ = loads_at(unknowns)
-        linear, angular = _body_jacobians(model, unknowns[:9])
-        forces = generalised_forces(loads, linear, angular) / scale
+        linear, angular = _body_jacobians(model, coordinates(unknowns), free)
+        forces = generalised_forces(loads, linear, angular) / scale[free]
         return np.append(forces, (loads.parts["share_depth"] - target) / target)
 
-    unknowns, remainder = _damped_newton(residual, _initial_guess(model, vessel))
+    unknowns, remainder = _damped_newton(residual, np.append(start[free], start[-1]))
     if not np.all(np.isfinite(remainder)) or np.max(np.abs(remainder)) > 1e-8:
         raise SteadyStateError(
             "steady towing equilibrium not found: largest scaled residual "
@@ -287,21 +347,29 @@ def steady_state(scenario: Scenario, model: PloughModel | None = None) -> Steady
     loads, config = loads_at(unknowns)
     if min(loads.parts["skid_normal_force"]) <= 0.0 or loads.parts["heel_normal_force"] <= 0.0:
         raise SteadyStateError("no steady towing on skids and heel: a contact has lifted off")
-    return _package(model, unknowns, loads, config, vessel, speed)
+    full = np.append(coordinates(unknowns), unknowns[-1])
+    return _package(model, full, loads, config, vessel, speed)
+
+
+def _free_coordinates(model: PloughModel) -> np.ndarray:
+    """Indices of the coordinates equilibrium determines (the shoe pitch only if free)."""
+    count = COORDINATE_COUNT if model.geometry.shoe_pitch_is_free else SHOE_PITCH
+    return np.arange(count)
 
 
 def _package(model, unknowns, loads, config, vessel, speed) -> SteadyState:
     parts = loads.parts
     roll, pitch, yaw = attitude_from_rotation(config.body.rotation)
     tow = np.asarray(parts["tow_force_vector"])
-    # Arm in equilibrium: the frame's force on it balances every other load, so the
-    # arm's force on the frame equals the sum of the other loads on the arm.
-    joint = np.array(
-        [config.body.rotation.T @ loads.force[arm] for arm in (ARM_PORT, ARM_STARBOARD)]
-    )
+    to_body = config.body.rotation.T
+    # Shoe and arm in equilibrium: the arm's force on a shoe balances every other load
+    # on the shoe, so the shoe's force on the arm at the pin is their sum; likewise the
+    # arm's force on the frame is the sum of the other loads on the arm and its shoe.
+    pin = np.array([to_body @ loads.force[shoe] for shoe in SHOES])
+    joint = np.array([to_body @ loads.force[arm] + pin[side] for side, arm in enumerate(ARMS)])
     return SteadyState(
-        coordinates=unknowns[:9],
-        depth_cylinder_command=float(unknowns[9]),
+        coordinates=unknowns[:COORDINATE_COUNT],
+        depth_cylinder_command=float(unknowns[COORDINATE_COUNT]),
         vessel_position=vessel,
         speed=speed,
         share_depth=float(parts["share_depth"]),
@@ -316,7 +384,11 @@ def _package(model, unknowns, loads, config, vessel, speed) -> SteadyState:
         skid_friction_force=np.array(parts["skid_friction_force"]),
         heel_normal_force=float(parts["heel_normal_force"]),
         heel_friction_force=float(parts["heel_friction_force"]),
+        heel_sinkage=float(parts["heel_sinkage"]),
+        skid_sinkage=np.array(parts["skid_sinkage"]),
         skid_arm_joint_force=joint,
+        shoe_pin_force=pin,
+        shoe_pitch=np.array(parts["shoe_pitch"]),
         depth_cylinder_force=np.array(parts["depth_cylinder_force"]),
         depth_cylinder_length=np.array(parts["depth_cylinder_length"]),
         steering_cylinder_force=np.array(parts["steering_cylinder_force"]),

@@ -15,11 +15,10 @@ angle :math:`\delta` and arm angle :math:`\beta_s`, rotated by roll :math:`\phi`
 pitch :math:`\theta` (:func:`ploughsim.model.geometry.configuration` with
 :math:`q = [0, 0, 0, \phi, \theta, 0, \delta, \beta_p, \beta_s]`), and
 :math:`\Delta_{shoe}` an optional sinkage of the shoes into the bed (in the model, the
-penalty penetration of the bearing point). The shoe is fixed to its arm, so it tilts
-with the arm angle and the pitch and bears on a level bed with its **lowest point** (an
-end of the shoe unless it is level): in the steady 2 m tow of ``examples/flat_sand.toml``
-only the front contact point of each shoe touches, and the shoe centre is 3 cm above the
-bed. Assumptions: the bed is level between the skids and the share (on a slope of angle
+penalty penetration of the bearing point). A shoe on a pivot (the presets) lies flat on
+a level bed, so its sole is :math:`h_{pin}` below its pin; a shoe fixed to its arm
+(``shoe_mount = "rigid"``) tilts with the arm angle and the pitch and bears on a level
+bed with its **lowest point** (an end of the shoe unless it is level). Assumptions: the bed is level between the skids and the share (on a slope of angle
 :math:`\alpha` along the route the estimate is the depth below the plane through the
 shoes, which differs from the depth below the bed at the tip by about
 :math:`L\tan\alpha`); both shoes bear on the bed (the mean of the two is used, exact
@@ -101,14 +100,19 @@ def shoe_heights_above_tip(
     (``geometry.shoe_points``: the shoe's ends and points between) for the measured
     attitude (roll, pitch [rad], nose up positive), steering angle and arm angles [rad];
     the starboard arm angle defaults to the port one (both cylinders are commanded
-    alike). A shoe fixed to its arm tilts with the arm and the pitch, and then bears on
-    a level bed with its lowest end.
+    alike). A pivoting shoe lies level (its pitch on the pin cancels the arm angle and
+    the body pitch); a shoe fixed to its arm tilts with the arm and the pitch, and then
+    bears on a level bed with its lowest end.
     """
     starboard = arm_angle if arm_angle_starboard is None else arm_angle_starboard
-    q = np.array([0.0, 0.0, 0.0, roll, pitch, 0.0, steering_angle, arm_angle, starboard])
+    level = geometry.shoe_mount == "pivot"
+    q = np.array(
+        [0.0, 0.0, 0.0, roll, pitch, 0.0, steering_angle, arm_angle, starboard]
+        + [pitch - angle if level else 0.0 for angle in (arm_angle, starboard)]
+    )
     config = configuration(geometry, q)
     return tuple(  # type: ignore[return-value]
-        float(np.min(config.arms[side].point(geometry.shoe_points[side])[:, 2]))
+        float(np.min(config.shoes[side].point(geometry.shoe_points[side])[:, 2]))
         for side in range(2)
     )
 

@@ -144,9 +144,32 @@ class Skids(Section):
     shoe_length: Length = Field(description="length of the shoe along x [m]")
     shoe_width: Length = Field(description="width of the shoe along y [m]")
     shoe_contact_points: int = Field(ge=1, le=9, description="contact points per shoe")
-    arm_mass: Mass = Field(description="mass of one arm with its shoe [kg]")
+    arm_mass: Mass = Field(description="mass of one arm without its shoe [kg]")
     arm_centre_of_gravity: Point = Field(description="arm CG relative to the hinge [m]")
     arm_inertia: Inertia = Field(description="arm principal inertia about its CG [kg m2]")
+    shoe_mount: Literal["pivot", "rigid"] = Field(
+        default="pivot",
+        description="pivot: the shoe pitches on a transverse pin at the arm's end, within "
+        "shoe_pitch_limits; rigid: the shoe is welded to the arm",
+    )
+    shoe_pitch_limits: tuple[angle(-60.0, 0.0), angle(0.0, 60.0)] = Field(  # type: ignore[valid-type]
+        default=(-math.radians(45.0), math.radians(45.0)),
+        description="stops of the shoe's pitch on its pin relative to the arm, nose down "
+        "positive; the default +/-45 deg covers the arm's swing over the presets' "
+        "reachable depths (-15 to +36 deg on the pipeline plough) plus a sandwave "
+        "flank [rad]",
+    )
+    shoe_pin_height: quantity("length", ge=0.0) = Field(  # type: ignore[valid-type]
+        default=0.0,
+        description="height of the shoe pin above the sole; 0 puts it in the sole plane at "
+        "the shoe centre, where the friction has no moment about it [m]",
+    )
+    shoe_mass: Mass = Field(description="mass of one shoe; its CG is on the pin axis [kg]")
+    shoe_inertia: Inertia | None = Field(
+        default=None,
+        description="shoe principal inertia about its CG; default a uniform plate of "
+        "shoe_length x shoe_width [kg m2]",
+    )
     cylinder_body_pin: Point = Field(description="depth-cylinder pin on the frame, rel. hinge")
     cylinder_arm_pin: Point = Field(description="depth-cylinder pin on the arm, rel. hinge")
     cylinder_stiffness: Stiffness = Field(description="hydraulic stiffness of a cylinder [N/m]")
@@ -167,6 +190,12 @@ class Skids(Section):
             )
         if self.hinge[1] <= 0.0:
             raise ValueError("hinge y must be greater than 0 (the port skid; starboard mirrors)")
+        if self.shoe_mount == "pivot" and self.shoe_contact_points == 1 and self.shoe_pin_height:
+            # a single point below a pin is an inverted pendulum under its own bearing force
+            raise ValueError(
+                "a pivoting shoe with shoe_contact_points = 1 needs shoe_pin_height = 0 "
+                f"(a single point below the pin is unstable), got {self.shoe_pin_height:g} m"
+            )
         return self
 
 

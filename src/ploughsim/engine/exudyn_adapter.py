@@ -1,7 +1,7 @@
 """The only module that imports the multibody engine (Exudyn).
 
-It builds the four rigid bodies, the steering and hinge joints, the cylinders and the
-force elements from a :class:`ploughsim.model.assembly.PloughModel`, starts them from the
+It builds the six rigid bodies, the steering, hinge and shoe-pin joints (with the
+shoes' pitch stops), the cylinders and the force elements from a :class:`ploughsim.model.assembly.PloughModel`, starts them from the
 steady-state solution, integrates with implicit generalised-alpha, and hands each step's
 state to a callback.
 
@@ -27,7 +27,9 @@ from exudyn.utilities import (
     ObjectConnectorCartesianSpringDamper,
     ObjectConnectorRigidBodySpringDamper,
     ObjectConnectorSpringDamper,
+    ObjectConnectorTorsionalSpringDamper,
     ObjectGround,
+    ObjectJointGeneric,
     ObjectJointRevoluteZ,
     RigidBodyInertia,
 )
@@ -67,18 +69,20 @@ class EngineSettings:
                 "newton_absolute_tolerance_N": self.newton_absolute_tolerance,
                 "modified_newton": True,
                 "hinges": "revolute joints (Lagrange multipliers)",
+                "skid_shoes": "on revolute pins with penalty pitch stops, or rigid joints",
             }
         )
 
 
 @dataclass
 class EngineState:
-    """State of the four bodies at one instant (world frame)."""
+    """State of the six bodies at one instant (world frame)."""
 
     time: float
     configuration: Configuration
     motions: list[BodyMotion]
     hinge_forces_world: np.ndarray  # (2, 3): force of each arm on the steering frame [N]
+    shoe_pin_forces_world: np.ndarray  # (2, 3): force of each shoe on its arm at the pin [N]
 
 
 class LastEvaluations:
@@ -188,8 +192,8 @@ class ExudynPlough:
         ground_point = mbs.AddMarker(MarkerBodyPosition(bodyNumber=ground, localPosition=[0, 0, 0]))
 
         start = configuration(geometry, np.asarray(initial, float))
-        poses = [start.body, start.frame, *start.arms]
-        datas = [geometry.body, geometry.frame, *geometry.arms]
+        poses = start.poses
+        datas = geometry.bodies
         self.bodies, self.nodes = [], []
         for pose, data in zip(poses, datas, strict=True):
             inertia = RigidBodyInertia(
@@ -207,7 +211,7 @@ class ExudynPlough:
             )
             self.bodies.append(body)
             self.nodes.append(mbs.GetObject(body)["nodeNumber"])
-        body, frame, arm_port, arm_starboard = self.bodies
+        body, frame, arm_port, arm_starboard, *shoes = self.bodies
 
         def rigid_marker(owner, local, rotation=None):
             if rotation is None:
@@ -256,6 +260,10 @@ class ExudynPlough:
                     depth_cylinder_commands[side],
                 )
             )
+        self.shoe_pins = [
+            self._add_shoe_pin(arm, shoe, geometry.shoe_pins[side], rigid_marker)
+            for side, (arm, shoe) in enumerate(zip((arm_port, arm_starboard), shoes, strict=True))
+        ]
         self.steering_cylinders = [
             add_cylinder(
                 (body, geometry.steering_cylinder_body_pins[side]),
@@ -271,10 +279,10 @@ class ExudynPlough:
             mbs.Assemble()
             return
         zero6 = np.zeros((6, 6))
-        for side, arm in enumerate((arm_port, arm_starboard)):
+        for side, shoe in enumerate(shoes):
             mbs.AddObject(
                 ObjectConnectorRigidBodySpringDamper(
-                    markerNumbers=[ground_rigid, rigid_marker(arm, [0, 0, 0])],
+                    markerNumbers=[ground_rigid, rigid_marker(shoe, [0, 0, 0])],
                     stiffness=zero6,
                     damping=zero6,
                     springForceTorqueUserFunction=_body_load_function(
@@ -313,6 +321,32 @@ class ExudynPlough:
         )
         mbs.Assemble()
 
+    def _add_shoe_pin(self, arm, shoe, pin, rigid_marker) -> int:
+        """The shoe's pin on its arm: a revolute joint with pitch stops, or a rigid mount.
+
+        Both markers carry the hinge-axis frame (joint z along the arm's y), so the joint's
+        ``ForceLocal`` reads in the same axes for either mount.
+        """
+        mbs, stops = self.mbs, self.model.shoe_stops
+        markers = [rigid_marker(arm, pin, _HINGE_AXIS), rigid_marker(shoe, [0, 0, 0], _HINGE_AXIS)]
+        if stops is None:
+            return mbs.AddObject(
+                ObjectJointGeneric(markerNumbers=markers, constrainedAxes=[1, 1, 1, 1, 1, 1])
+            )
+        joint = mbs.AddObject(ObjectJointRevoluteZ(markerNumbers=markers))
+
+        def stop_torque(mbs, t, item, rotation, angular_velocity, *unused):
+            # Exudyn's torsional spring torque is the restoring k * rotation convention:
+            # the negated torque our law puts on the shoe.
+            return -stops.evaluate(rotation, angular_velocity).torque
+
+        mbs.AddObject(
+            ObjectConnectorTorsionalSpringDamper(
+                markerNumbers=markers, springTorqueUserFunction=stop_torque
+            )
+        )
+        return joint
+
     def _add_bare_loads(self, steady, start, ground_point, point_marker) -> None:
         """Benchmark reference: the same bodies and joints with engine-native loads only.
 
@@ -324,11 +358,11 @@ class ExudynPlough:
         from exudyn.utilities import LoadForceVector
 
         owners = [
-            (self.bodies[2 + side], geometry.shoe_points[side], model.shoes[side])
+            (self.bodies[4 + side], geometry.shoe_points[side], model.shoes[side])
             for side in range(2)
         ]
         owners.append((self.bodies[0], geometry.heel_points, model.heel_and_share))
-        poses = [start.arms[0], start.arms[1], start.body]
+        poses = [start.shoes[0], start.shoes[1], start.body]
         normal_forces = [*steady.skid_normal_force, steady.heel_normal_force]
         for (owner, points, element), pose, normal in zip(
             owners, poses, normal_forces, strict=True
@@ -405,8 +439,18 @@ class ExudynPlough:
                 for joint in self.hinges
             ]
         )
-        configuration = Configuration(poses[0], poses[1], (poses[2], poses[3]))
-        return EngineState(time, configuration, motions, hinge_world)
+        pin_world = np.array(
+            [
+                poses[2 + side].rotation
+                @ _HINGE_AXIS
+                @ np.asarray(mbs.GetObjectOutput(joint, output.ForceLocal))
+                for side, joint in enumerate(self.shoe_pins)
+            ]
+        )
+        configuration = Configuration(
+            poses[0], poses[1], (poses[2], poses[3]), (poses[4], poses[5])
+        )
+        return EngineState(time, configuration, motions, hinge_world, pin_world)
 
     def run(self, on_step: Callable[[EngineState], bool]) -> str | None:
         """Integrate to the end time, calling ``on_step`` before every step.

@@ -22,6 +22,7 @@ from ploughsim.model.geometry import (
 )
 from ploughsim.model.rotations import rotation_y, rotation_z
 from ploughsim.model.seabed import Seabed
+from ploughsim.model.shoe_pivot import ShoePitchStops
 from ploughsim.model.soil import soil_model_from_deck
 from ploughsim.model.towline import CatenaryTowline, ElasticTowline
 
@@ -53,6 +54,7 @@ class PloughModel:
     geometry: MechanismGeometry
     seabed: Seabed
     shoes: tuple[ShoeContact, ShoeContact]
+    shoe_stops: ShoePitchStops | None  # None: shoes rigid on their arms
     heel_and_share: HeelAndShare
     depth_cylinder: Cylinder
     steering_cylinder: Cylinder
@@ -115,6 +117,16 @@ class PloughModel:
             geometry=geometry,
             seabed=seabed,
             shoes=shoes,  # type: ignore[arg-type]
+            shoe_stops=(
+                ShoePitchStops.for_shoe(
+                    skids.shoe_pitch_limits,
+                    skids.shoe_length,
+                    skids.contact_stiffness,
+                    skids.contact_damping,
+                )
+                if skids.shoe_mount == "pivot"
+                else None
+            ),
             heel_and_share=heel_and_share,
             depth_cylinder=Cylinder(skids.cylinder_stiffness, skids.cylinder_damping),
             steering_cylinder=Cylinder(

@@ -59,6 +59,7 @@ def _contacts(
     # arrays cost more in overhead than the arithmetic (the terrain also has a float path).
     fx = fy = fz = tx = ty = tz = 0.0
     normal_total = friction_total = lateral_total = 0.0
+    deepest = -math.inf  # the largest penetration of any point (negative: clear of it) [m]
     friction_power = damping_power = stored = 0.0
     along = _horizontal_heading(rotation)[0].tolist()
     vx, vy, vz = velocity.tolist()
@@ -69,6 +70,7 @@ def _contacts(
         point_velocity = (vx + wy * az - wz * ay, vy + wz * ax - wx * az, vz + wx * ay - wy * ax)
         nx, ny, nz = seabed.normal(x, y).tolist()
         penetration = (surface(x, y) - z) * nz
+        deepest = max(deepest, penetration)
         along_normal = along[0] * nx + along[1] * ny + along[2] * nz
         sx, sy, sz = (
             along[0] - along_normal * nx,
@@ -105,6 +107,7 @@ def _contacts(
         torque,
         {
             "normal_force": normal_total,
+            "sinkage": deepest,
             "friction_force": friction_total,
             "lateral_force": lateral_total,
             "friction_power": friction_power,

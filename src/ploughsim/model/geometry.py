@@ -1,16 +1,22 @@
 """Engine-free description of the plough mechanism and its kinematics.
 
-Four rigid bodies form a tree: the plough **body** (origin at the share tip), the
-**steering frame** (yaws about a vertical pivot on the body), and two **skid arms**
-(each rotates about a hinge on the frame, axis along body y). A configuration is the
-vector of nine generalised coordinates
+Six rigid bodies form a tree: the plough **body** (origin at the share tip), the
+**steering frame** (yaws about a vertical pivot on the body), two **skid arms** (each
+rotates about a hinge on the frame, axis along body y) and two **skid shoes** (each
+pitches on a transverse pin at its arm's end, axis along the arm's y; a rigid mount
+holds the shoe pitch at zero). A configuration is the vector of eleven generalised
+coordinates
 
-    q = [x, y, z, roll, pitch, yaw, steering_angle, arm_angle_port, arm_angle_starboard]
+    q = [x, y, z, roll, pitch, yaw, steering_angle, arm_angle_port, arm_angle_starboard,
+         shoe_pitch_port, shoe_pitch_starboard]
 
 where (x, y, z) is the share tip in the world [m], the attitude follows
 :mod:`ploughsim.model.rotations`, the steering angle is the frame's yaw relative to the
 body (port positive) and an arm angle is the arm's rotation about body +y from the pose
-in which the deck draws it (positive swings the shoe down and back) [rad].
+in which the deck draws it (positive swings the shoe down and back) [rad]. A shoe
+pitch is the shoe's rotation on its pin about the arm's +y from the pose in which the
+deck draws it (positive nose down) [rad]. With the arm at its drawn angle and the shoe at zero pitch, the shoe's sole
+centre is at ``plough.skids.shoe`` and the pin ``shoe_pin_height`` above it.
 
 Both the steady-state solver and the multibody engine adapter build on this module, so
 the two see the same points and the same masses.
@@ -59,17 +65,25 @@ class MechanismGeometry:
 
     Local frames: the body's is the body frame at the share tip; the steering frame's is
     at the pivot with body axes (at zero steering); an arm's is at its hinge with body
-    axes at zero arm angle. Lists indexed by side hold [port, starboard].
+    axes at zero arm angle; a shoe's is at its pin with the arm's axes at zero shoe
+    pitch. Lists indexed by side hold [port, starboard].
+
+    ``shoe_mount`` is ``"pivot"`` (the shoe pitches on its pin between
+    ``shoe_pitch_limits``) or ``"rigid"`` (shoe pitch held at zero).
     """
 
     body: RigidBodyData
     frame: RigidBodyData
     arms: tuple[RigidBodyData, RigidBodyData]
+    shoes: tuple[RigidBodyData, RigidBodyData]  # CG on the pin (shoe local origin)
     tow_point: np.ndarray
     pivot: np.ndarray
     hinges: tuple[np.ndarray, np.ndarray]  # in the frame's local frame (relative to pivot)
-    shoe_points: tuple[np.ndarray, np.ndarray]  # (n, 3) per arm, arm local
-    shoe_centres: tuple[np.ndarray, np.ndarray]
+    shoe_pins: tuple[np.ndarray, np.ndarray]  # arm local
+    shoe_points: tuple[np.ndarray, np.ndarray]  # (n, 3) per shoe, shoe local (from the pin)
+    shoe_centres: tuple[np.ndarray, np.ndarray]  # sole centre at zero shoe pitch, arm local
+    shoe_mount: str
+    shoe_pitch_limits: tuple[float, float]  # [rad], relative to the arm
     heel_points: np.ndarray  # (n, 3) body local
     depth_cylinder_frame_pins: tuple[np.ndarray, np.ndarray]  # frame local
     depth_cylinder_arm_pins: tuple[np.ndarray, np.ndarray]  # arm local
@@ -104,6 +118,16 @@ class MechanismGeometry:
             return centre[None, :] + offsets[:, None] * np.array([1.0, 0.0, 0.0])
 
         shoe = np.asarray(skids.shoe, float)
+        pin_offset = np.array([0.0, 0.0, skids.shoe_pin_height])
+        shoe_inertia = skids.shoe_inertia
+        if shoe_inertia is None:
+            # a uniform plate of the shoe's plan size (its thickness neglected)
+            length, width = skids.shoe_length, skids.shoe_width
+            shoe_inertia = tuple(
+                skids.shoe_mass / 12.0 * value
+                for value in (width**2, length**2, length**2 + width**2)
+            )
+        shoe_body = rigid(skids.shoe_mass, np.zeros(3), shoe_inertia)
         heel = plough.heel
         heel_x = -plough.share.base_length
         if heel.contact_points == 1:
@@ -124,13 +148,18 @@ class MechanismGeometry:
                 steering.frame_inertia,
             ),
             arms=(arm, arm_starboard),
+            shoes=(shoe_body, shoe_body),
             tow_point=np.asarray(plough.body.tow_point, float),
             pivot=pivot,
             hinges=tuple((hinge_port - pivot) * m for m in mirror),
+            shoe_pins=tuple((shoe + pin_offset) * m for m in mirror),
             shoe_points=tuple(
-                along_shoe(shoe * m, skids.shoe_contact_points, skids.shoe_length) for m in mirror
+                along_shoe(-pin_offset, skids.shoe_contact_points, skids.shoe_length)
+                for _ in mirror
             ),
             shoe_centres=tuple(shoe * m for m in mirror),
+            shoe_mount=skids.shoe_mount,
+            shoe_pitch_limits=tuple(skids.shoe_pitch_limits),
             heel_points=heel_points,
             depth_cylinder_frame_pins=tuple(
                 (hinge_port + np.asarray(skids.cylinder_body_pin) - pivot) * m for m in mirror
@@ -146,9 +175,24 @@ class MechanismGeometry:
         )
 
     @property
+    def bodies(self) -> tuple[RigidBodyData, ...]:
+        """Mass properties in body order: body, frame, arms (port, starboard), shoes."""
+        return (self.body, self.frame, *self.arms, *self.shoes)
+
+    @property
     def total_submerged_weight(self) -> float:
         """Submerged weight of the whole plough [N]."""
-        return sum(b.submerged_weight for b in (self.body, self.frame, *self.arms))
+        return sum(b.submerged_weight for b in self.bodies)
+
+    @property
+    def shoe_pitch_is_free(self) -> bool:
+        """Whether the shoe pitch coordinates are degrees of freedom.
+
+        False for a rigid mount, and for a pivoting shoe with one contact point: that
+        point and the shoe's CG are on the pin axis, so no load depends on the pitch and
+        it is not determined by equilibrium (the pitch is then held at zero).
+        """
+        return self.shoe_mount == "pivot" and len(self.shoe_points[0]) > 1
 
 
 @dataclass(frozen=True)
@@ -163,17 +207,32 @@ class Pose:
         return self.position + np.asarray(local) @ self.rotation.T
 
 
+#: Number of generalised coordinates (see the module docstring).
+COORDINATE_COUNT = 11
+#: Index of the port shoe pitch in q; the starboard one follows.
+SHOE_PITCH = 9
+
+
 @dataclass(frozen=True)
 class Configuration:
-    """Poses of all four bodies for one set of generalised coordinates."""
+    """Poses of all six bodies for one set of generalised coordinates."""
 
     body: Pose
     frame: Pose
     arms: tuple[Pose, Pose]
+    shoes: tuple[Pose, Pose]
+
+    @property
+    def poses(self) -> tuple[Pose, ...]:
+        """Poses in body order: body, frame, arms (port, starboard), shoes."""
+        return (self.body, self.frame, *self.arms, *self.shoes)
 
 
 def configuration(geometry: MechanismGeometry, q: np.ndarray) -> Configuration:
-    """Forward kinematics: the pose of every body for generalised coordinates ``q``."""
+    """Forward kinematics: the pose of every body for generalised coordinates ``q``.
+
+    A ``q`` of nine coordinates (no shoe pitches) puts the shoes at zero pitch.
+    """
     rotation_body = rotation_from_attitude(q[3], q[4], q[5])
     body = Pose(np.asarray(q[:3], float), rotation_body)
     rotation_frame = rotation_body @ rotation_z(q[6])
@@ -182,7 +241,21 @@ def configuration(geometry: MechanismGeometry, q: np.ndarray) -> Configuration:
         Pose(frame.point(geometry.hinges[side]), rotation_frame @ rotation_y(q[7 + side]))
         for side in range(2)
     )
-    return Configuration(body, frame, arms)  # type: ignore[arg-type]
+    shoe_pitches = q[SHOE_PITCH : SHOE_PITCH + 2] if len(q) > SHOE_PITCH else (0.0, 0.0)
+    shoes = tuple(
+        Pose(
+            arms[side].point(geometry.shoe_pins[side]),
+            arms[side].rotation @ rotation_y(shoe_pitches[side]),
+        )
+        for side in range(2)
+    )
+    return Configuration(body, frame, arms, shoes)  # type: ignore[arg-type]
+
+
+def shoe_pitch(configuration: Configuration, side: int) -> float:
+    """A shoe's pitch on its pin relative to its arm, nose down positive [rad]."""
+    relative = configuration.arms[side].rotation.T @ configuration.shoes[side].rotation
+    return float(np.arctan2(relative[0, 2], relative[0, 0]))
 
 
 def depth_cylinder_length(geometry: MechanismGeometry, side: int, arm_angle: float) -> float:

@@ -2,8 +2,8 @@
 
 Used by the steady-state solver (to form generalised forces) and by the engine
 adapter's recorder (to report forces and to audit energy), so both use one set of laws.
-Bodies are indexed ``BODY, FRAME, ARM_PORT, ARM_STARBOARD``; each load is a force at the
-body's reference point plus a torque about it, in world axes.
+Bodies are indexed ``BODY, FRAME, ARM_PORT, ARM_STARBOARD, SHOE_PORT, SHOE_STARBOARD``;
+each load is a force at the body's reference point plus a torque about it, in world axes.
 """
 
 from __future__ import annotations
@@ -15,10 +15,13 @@ import numpy as np
 
 from ploughsim.model.assembly import PloughModel
 from ploughsim.model.body_loads import BodyLoad
-from ploughsim.model.geometry import Configuration, Pose
+from ploughsim.model.geometry import Configuration, Pose, shoe_pitch
 from ploughsim.model.vectors import cross, norm
 
-BODY, FRAME, ARM_PORT, ARM_STARBOARD = range(4)
+BODY, FRAME, ARM_PORT, ARM_STARBOARD, SHOE_PORT, SHOE_STARBOARD = range(6)
+BODY_COUNT = 6
+ARMS = (ARM_PORT, ARM_STARBOARD)
+SHOES = (SHOE_PORT, SHOE_STARBOARD)
 
 
 @dataclass(frozen=True)
@@ -36,18 +39,14 @@ class BodyMotion:
 class LoadSet:
     """Resultant force and torque on every body, and named scalar and vector outputs."""
 
-    force: np.ndarray = field(default_factory=lambda: np.zeros((4, 3)))
-    torque: np.ndarray = field(default_factory=lambda: np.zeros((4, 3)))
+    force: np.ndarray = field(default_factory=lambda: np.zeros((BODY_COUNT, 3)))
+    torque: np.ndarray = field(default_factory=lambda: np.zeros((BODY_COUNT, 3)))
     parts: dict[str, object] = field(default_factory=dict)
 
     def add(self, body: int, pose: Pose, point: np.ndarray, force: np.ndarray) -> None:
         """Add a world force acting at world ``point`` on ``body``."""
         self.force[body] += force
         self.torque[body] += cross(point - pose.position, force)
-
-
-def _poses(configuration: Configuration) -> list[Pose]:
-    return [configuration.body, configuration.frame, *configuration.arms]
 
 
 def _pin_force(
@@ -87,11 +86,13 @@ def evaluate_loads(
     """Loads on all bodies (contacts, share, weight, cylinders, towline) and their parts.
 
     Parts include per-side lists ``skid_normal_force``, ``skid_friction_force``,
+    ``skid_sinkage`` (deepest shoe point), ``shoe_pitch``, ``shoe_stop_torque``,
     ``depth_cylinder_force`` (thrust), ``depth_cylinder_length``, ``steering_cylinder_force``,
-    the share terms, ``heel_normal_force``, ``tow_force`` (vector on the plough) and the
-    power and stored-energy terms of the energy audit.
+    the share terms, ``heel_normal_force``, ``heel_sinkage``, ``tow_force`` (vector on the
+    plough) and the power and stored-energy terms of the energy audit.
 
-    ``evaluated(name, body)``, if given, returns a shoe's (``("shoe", side)``) or the heel
+    ``evaluated(name, body)``, if given, returns a shoe's (``("shoe", side)``, on body
+    ``SHOES[side]``) or the heel
     and share's (``"heel_and_share"``) load already evaluated at this state by the engine,
     or None; the law is evaluated here only where it returns None.
     """
@@ -101,36 +102,52 @@ def evaluate_loads(
         return evaluate() if load is None else load
 
     geometry = model.geometry
-    poses = _poses(configuration)
+    poses = list(configuration.poses)
     loads = LoadSet()
     parts = loads.parts
     friction_power = damping_power = elastic_energy = 0.0
 
-    for body, data in enumerate((geometry.body, geometry.frame, *geometry.arms)):
+    for body, data in enumerate(geometry.bodies):
         pose = poses[body]
         loads.add(
             body, pose, pose.point(data.centre_of_gravity), np.array([0, 0, -data.submerged_weight])
         )
 
-    for side, arm in enumerate((ARM_PORT, ARM_STARBOARD)):
+    for side, (arm, shoe_body) in enumerate(zip(ARMS, SHOES, strict=True)):
         shoe = element_load(
             ("shoe", side),
-            arm,
-            lambda arm=arm, side=side: model.shoes[side].evaluate(
-                poses[arm].position,
-                poses[arm].rotation,
-                motions[arm].velocity,
-                motions[arm].angular_velocity,
+            shoe_body,
+            lambda shoe_body=shoe_body, side=side: model.shoes[side].evaluate(
+                poses[shoe_body].position,
+                poses[shoe_body].rotation,
+                motions[shoe_body].velocity,
+                motions[shoe_body].angular_velocity,
             ),
         )
-        loads.force[arm] += shoe.force
-        loads.torque[arm] += shoe.torque
+        loads.force[shoe_body] += shoe.force
+        loads.torque[shoe_body] += shoe.torque
         parts.setdefault("skid_normal_force", []).append(shoe.parts["normal_force"])
         parts.setdefault("skid_friction_force", []).append(shoe.parts["friction_force"])
         parts.setdefault("skid_lateral_force", []).append(shoe.parts["lateral_force"])
+        parts.setdefault("skid_sinkage", []).append(shoe.parts["sinkage"])
         friction_power += shoe.parts["friction_power"]
         damping_power += shoe.parts["damping_power"]
         elastic_energy += shoe.parts["stored_energy"]
+        stop_torque = 0.0
+        pitch = shoe_pitch(configuration, side)
+        if model.shoe_stops is not None:
+            axis = poses[arm].rotation[:, 1]  # the pin, along the arm's y
+            rate = float(
+                np.dot(motions[shoe_body].angular_velocity - motions[arm].angular_velocity, axis)
+            )
+            stop = model.shoe_stops.evaluate(pitch, rate)
+            stop_torque = stop.torque
+            loads.torque[shoe_body] += stop.torque * axis
+            loads.torque[arm] -= stop.torque * axis
+            damping_power += stop.damping_power
+            elastic_energy += stop.stored_energy
+        parts.setdefault("shoe_pitch", []).append(pitch)
+        parts.setdefault("shoe_stop_torque", []).append(stop_torque)
 
     body_pose = poses[BODY]
     soil = element_load(
@@ -157,13 +174,14 @@ def evaluate_loads(
     ):
         parts[key] = soil.parts[key]
     parts["heel_normal_force"] = soil.parts["normal_force"]
+    parts["heel_sinkage"] = soil.parts["sinkage"]
     parts["heel_friction_force"] = soil.parts["friction_force"]
     friction_power += soil.parts["friction_power"]
     damping_power += soil.parts["damping_power"]
     elastic_energy += soil.parts["stored_energy"]
 
     cylinder = model.depth_cylinder
-    for side, arm in enumerate((ARM_PORT, ARM_STARBOARD)):
+    for side, arm in enumerate(ARMS):
         command = depth_cylinder_commands[side]
         thrust, length, rate = _pin_force(
             loads,
