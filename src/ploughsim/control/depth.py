@@ -12,17 +12,17 @@ share tip, which on a level bed *is* the share depth:
 where :math:`\mathbf p_{s,j}` are the contact points along the bottom of shoe s
 (``MechanismGeometry.shoe_points``) relative to the share tip in body axes for steering
 angle :math:`\delta` and arm angle :math:`\beta_s`, rotated by roll :math:`\phi` and
-pitch :math:`\theta` (:func:`ploughsim.model.geometry.configuration` with
-:math:`q = [0, 0, 0, \phi, \theta, 0, \delta, \beta_p, \beta_s]`), and
-:math:`\Delta_{shoe}` an optional sinkage of the shoes into the bed (in the model, the
-penalty penetration of the bearing point). A shoe on a pivot (the presets) lies flat on
-a level bed, so its sole is :math:`h_{pin}` below its pin; a shoe fixed to its arm
-(``shoe_mount = "rigid"``) tilts with the arm angle and the pitch and bears on a level
-bed with its **lowest point** (an end of the shoe unless it is level). Assumptions: the bed is level between the skids and the share (on a slope of angle
-:math:`\alpha` along the route the estimate is the depth below the plane through the
-shoes, which differs from the depth below the bed at the tip by about
-:math:`L\tan\alpha`); both shoes bear on the bed (the mean of the two is used, exact
-when both are on a level bed). Yaw and position do not enter.
+pitch :math:`\theta` (:func:`ploughsim.model.geometry.configuration` with :math:`q = [0,
+0, 0, \phi, \theta, 0, \delta, \beta_p, \beta_s]`), and :math:`\Delta_{shoe}` an
+optional sinkage of the shoes into the bed (in the model, the penalty penetration of the
+bearing point). A shoe on a pivot (the presets) lies flat on a level bed, so its sole is
+:math:`h_{pin}` below its pin; a shoe fixed to its arm (``shoe_mount = "rigid"``) tilts
+with the arm angle and the pitch and bears on a level bed with its **lowest point** (an
+end of the shoe unless it is level). Assumptions: the bed is level between the skids and
+the share (on a slope of angle :math:`\alpha` along the route the estimate is the depth
+below the plane through the shoes, which differs from the depth below the bed at the tip
+by about :math:`L\tan\alpha`); both shoes bear on the bed (the mean of the two is used,
+exact when both are on a level bed). Yaw and position do not enter.
 
 **Depth controller.** The depth cylinders are servo-held at a commanded length (the
 engine models the servo as a stiff spring-damper about the command,

@@ -1,9 +1,10 @@
 """The only module that imports the multibody engine (Exudyn).
 
-It builds the six rigid bodies, the steering, hinge and shoe-pin joints (with the
-shoes' pitch stops), the cylinders and the force elements from a :class:`ploughsim.model.assembly.PloughModel`, starts them from the
-steady-state solution, integrates with implicit generalised-alpha, and hands each step's
-state to a callback.
+It builds the six rigid bodies, the steering, hinge and shoe-pin joints (with the shoes'
+pitch stops), the cylinders and the force elements from a
+:class:`ploughsim.model.assembly.PloughModel`, starts them from the steady-state
+solution, integrates with implicit generalised-alpha, and hands each step's state to a
+callback.
 
 Engine conventions verified for Exudyn 1.13 (end to end by tests/test_statics.py, whose
 settled time-domain run must match the closed-form statics):

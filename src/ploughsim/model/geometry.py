@@ -13,10 +13,11 @@ coordinates
 where (x, y, z) is the share tip in the world [m], the attitude follows
 :mod:`ploughsim.model.rotations`, the steering angle is the frame's yaw relative to the
 body (port positive) and an arm angle is the arm's rotation about body +y from the pose
-in which the deck draws it (positive swings the shoe down and back) [rad]. A shoe
-pitch is the shoe's rotation on its pin about the arm's +y from the pose in which the
-deck draws it (positive nose down) [rad]. With the arm at its drawn angle and the shoe at zero pitch, the shoe's sole
-centre is at ``plough.skids.shoe`` and the pin ``shoe_pin_height`` above it.
+in which the deck draws it (positive swings the shoe down and back) [rad]. A shoe pitch
+is the shoe's rotation on its pin about the arm's +y from the pose in which the deck
+draws it (positive nose down) [rad]. With the arm at its drawn angle and the shoe at
+zero pitch, the shoe's sole centre is at ``plough.skids.shoe`` and the pin
+``shoe_pin_height`` above it.
 
 Both the steady-state solver and the multibody engine adapter build on this module, so
 the two see the same points and the same masses.
