@@ -60,7 +60,11 @@ def onshore():
 def hand_weight(deck):
     """W' = (body + frame + two arms) g (1 - rho_w / rho_eff); no buoyancy onshore."""
     plough = deck.plough
-    mass = plough.body.mass + plough.steering.frame_mass + 2.0 * plough.skids.arm_mass
+    mass = (
+        plough.body.mass
+        + plough.steering.frame_mass
+        + 2.0 * (plough.skids.arm_mass + plough.skids.shoe_mass)
+    )
     offshore = deck.seabed.water_depth > 0.0
     buoyancy = 1.0 - deck.seabed.water_density / plough.effective_density if offshore else 1.0
     return mass * G * buoyancy

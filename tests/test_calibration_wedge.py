@@ -31,7 +31,11 @@ def wedge_sand():
 
 def hand_submerged_weight(deck) -> float:
     plough = deck.plough
-    mass = plough.body.mass + plough.steering.frame_mass + 2 * plough.skids.arm_mass
+    mass = (
+        plough.body.mass
+        + plough.steering.frame_mass
+        + 2 * (plough.skids.arm_mass + plough.skids.shoe_mass)
+    )
     return mass * 9.80665 * (1.0 - deck.seabed.water_density / plough.effective_density)
 
 

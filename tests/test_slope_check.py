@@ -40,19 +40,19 @@ def test_check_prints_the_warning(tmp_path, capsys):
         'preset = "onshore-prototype"\n\n[plough.skids]\nfriction_coefficient = 0.3',
     )
     deck.write_text(text)
-    assert main(["check", str(deck)]) == 0
-    assert "warning: seabed: a longitudinal slope" in capsys.readouterr().out
+    # no steady tow up 20 deg at any depth: check refuses it as run does, and says why
+    assert main(["check", str(deck)]) == 2
+    printed = capsys.readouterr()
+    assert "warning: seabed: a longitudinal slope" in printed.out
+    assert "no depth of this plough and soil solves" in printed.err
 
 
 def test_a_deck_without_a_steady_state_is_refused_by_run(tmp_path, capsys):
     deck = tmp_path / "across.toml"
-    text = EXAMPLE.read_text().replace(
-        'kind = "flat"\nwater_depth = 0.0                # onshore',
-        'kind = "slope"\nwater_depth = 0.0\ntransverse_slope = "20 deg"',
-    )
+    # 0.40 m: inside the linkage's reach (0.400 m), but the shoes cannot reach the bed
+    text = EXAMPLE.read_text().replace('target_depth = "0.8 m"', 'target_depth = "0.40 m"')
     deck.write_text(text)
     out = tmp_path / "results"
-    # on 20 deg across the slope the uphill skid cannot reach the bed at the target depth
     assert main(["run", str(deck), "--out", str(out), "--quiet"]) == 2
     assert "no steady towing state" in capsys.readouterr().err
     assert not out.exists()

@@ -53,6 +53,7 @@ def _summary_table(summary: dict) -> str:
 
 def _run(arguments) -> int:
     from ploughsim.deck.loader import DeckError, load_scenario
+    from ploughsim.depth_range import steady_failure_message
     from ploughsim.simulation import simulate
     from ploughsim.steady import SteadyStateError
 
@@ -68,7 +69,7 @@ def _run(arguments) -> int:
     try:
         results = simulate(scenario, progress=not arguments.quiet)
     except SteadyStateError as error:  # nothing to start from: the deck asks the impossible
-        print(f"no steady towing state to start the run from: {error}", file=sys.stderr)
+        print(steady_failure_message(scenario, error), file=sys.stderr)
         return EXIT_DECK_ERROR
     except DeckError as error:  # refused on building the run (vessel route, motion file)
         print(error, file=sys.stderr)
@@ -101,6 +102,7 @@ def _report(arguments) -> int:
 
 def _check(arguments) -> int:
     from ploughsim.deck.loader import DeckError, load_scenario
+    from ploughsim.depth_range import steady_failure_message
     from ploughsim.model.assembly import PloughModel
     from ploughsim.model.slope_check import slope_warnings
     from ploughsim.model.towing_limits import towing_limit_warnings
@@ -114,13 +116,14 @@ def _check(arguments) -> int:
         return EXIT_DECK_ERROR
     try:
         steady = steady_state(scenario, model)
-        start_x = float(steady.coordinates[0])
-    except SteadyStateError as error:
-        print(f"warning: no steady towing state to start a run from: {error}")
-        steady, start_x = None, 0.0
-    for message in slope_warnings(model, start_x):
+    except SteadyStateError as error:  # run would refuse it: so does check
+        for message in slope_warnings(model, 0.0):  # they may say why
+            print(f"warning: {message}")
+        print(steady_failure_message(scenario, error), file=sys.stderr)
+        return EXIT_DECK_ERROR
+    for message in slope_warnings(model, float(steady.coordinates[0])):
         print(f"warning: {message}")
-    for message in [] if steady is None else towing_limit_warnings(scenario.deck, steady):
+    for message in towing_limit_warnings(scenario.deck, steady):
         print(f"warning: {message}")
     print(f"{arguments.deck}: valid (sha256 {scenario.sha256})")
     return 0

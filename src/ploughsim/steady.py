@@ -252,16 +252,24 @@ def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterat
             step = np.zeros(unknowns.size)
             step[j] = 1e-7
             jacobian[:, j] = (residual(unknowns + step) - residual(unknowns - step)) / 2e-7
-        accepted = _first_decrease(residual, unknowns, np.linalg.solve(jacobian, -current), norm)
+        try:
+            newton = np.linalg.solve(jacobian, -current)
+        except np.linalg.LinAlgError:  # a coordinate nothing loads (a shoe off the bed)
+            newton = np.linalg.lstsq(jacobian, -current, rcond=None)[0]
+        if not np.all(np.isfinite(newton)):  # laws that overflow: no step to take
+            break
+        accepted = _first_decrease(residual, unknowns, newton, norm)
         normal = jacobian.T @ jacobian
         gradient = jacobian.T @ current
         for damping in 10.0 ** np.arange(-3.0, 7.0):
             if accepted is not None:
                 break
             levenberg = normal + damping * np.diag(np.diag(normal))
-            accepted = _first_decrease(
-                residual, unknowns, np.linalg.solve(levenberg, -gradient), norm
-            )
+            try:
+                step = np.linalg.solve(levenberg, -gradient)
+            except np.linalg.LinAlgError:
+                continue
+            accepted = _first_decrease(residual, unknowns, step, norm)
         if accepted is None:
             break
         unknowns, current = accepted
@@ -347,6 +355,13 @@ def steady_state(scenario: Scenario, model: PloughModel | None = None) -> Steady
     loads, config = loads_at(unknowns)
     if min(loads.parts["skid_normal_force"]) <= 0.0 or loads.parts["heel_normal_force"] <= 0.0:
         raise SteadyStateError("no steady towing on skids and heel: a contact has lifted off")
+    skids = deck.plough.skids
+    if not skids.cylinder_minimum_length <= unknowns[-1] <= skids.cylinder_maximum_length:
+        raise SteadyStateError(
+            f"the depth cylinders would have to be {unknowns[-1]:.3f} m long, outside their "
+            f"stroke of {skids.cylinder_minimum_length:g} m to "
+            f"{skids.cylinder_maximum_length:g} m"
+        )
     full = np.append(coordinates(unknowns), unknowns[-1])
     return _package(model, full, loads, config, vessel, speed)
 

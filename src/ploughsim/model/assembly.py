@@ -159,23 +159,7 @@ class PloughModel:
 
     def reachable_depths(self) -> tuple[float, float]:
         """Share depths the depth cylinders can reach on a level bed, (shallowest, deepest) [m]."""
-        geometry = self.geometry
-        skids = self.scenario.deck.plough.skids
-        hinge_height = geometry.pivot[2] + geometry.hinges[0][2]
-        shoe = geometry.shoe_centres[0]
-        angles = np.linspace(-1.2, 1.2, 2401)
-        lengths = np.array([depth_cylinder_length(geometry, 0, a) for a in angles])
-        shoe_drop = np.array([(rotation_y(a) @ shoe)[2] for a in angles])
-        # Only arm poses that keep the shoe below the hinge are physical skid positions.
-        usable = (
-            (lengths >= skids.cylinder_minimum_length)
-            & (lengths <= skids.cylinder_maximum_length)
-            & (shoe_drop < 0.0)
-        )
-        if not usable.any():
-            return (float("nan"), float("nan"))
-        depths = hinge_height + shoe_drop[usable]
-        return float(depths.min()), float(depths.max())
+        return linkage_depth_range(self.geometry, self.scenario.deck.plough.skids)
 
     def check_reachable(self) -> None:
         """Refuse a target depth the skid geometry and cylinder stroke cannot reach."""
@@ -208,3 +192,27 @@ class PloughModel:
         """Lengths the steering servo holds for the commanded steering angle [m]."""
         angle = self.scenario.deck.control.steering_angle
         return tuple(steering_cylinder_length(self.geometry, s, angle) for s in range(2))  # type: ignore[return-value]
+
+
+def linkage_depth_range(geometry: MechanismGeometry, skids) -> tuple[float, float]:
+    """Share depths the skid linkage can set on a rigid level bed, (shallowest, deepest) [m].
+
+    Arm poses with the depth cylinder within its stroke and the shoe below its hinge, at
+    zero pitch and steering. An outer bound: whether a depth in it can be towed is the
+    steady solve's to say (:mod:`ploughsim.depth_range`).
+    """
+    hinge_height = geometry.pivot[2] + geometry.hinges[0][2]
+    shoe = geometry.shoe_centres[0]
+    angles = np.linspace(-1.2, 1.2, 2401)
+    lengths = np.array([depth_cylinder_length(geometry, 0, a) for a in angles])
+    shoe_drop = np.array([(rotation_y(a) @ shoe)[2] for a in angles])
+    # Only arm poses that keep the shoe below the hinge are physical skid positions.
+    usable = (
+        (lengths >= skids.cylinder_minimum_length)
+        & (lengths <= skids.cylinder_maximum_length)
+        & (shoe_drop < 0.0)
+    )
+    if not usable.any():
+        return (float("nan"), float("nan"))
+    depths = hinge_height + shoe_drop[usable]
+    return float(depths.min()), float(depths.max())

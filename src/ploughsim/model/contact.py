@@ -109,3 +109,37 @@ def point_contact(
         damping_power=-damping_force * vn,
         stored_energy=0.5 * stiffness * penetration**2,
     )
+
+
+def rectangular_footing_stiffness(
+    shear_modulus: float, poisson_ratio: float, length: float, width: float
+) -> float:
+    r"""Static vertical stiffness of a rigid rectangular footing on an elastic half-space [N/m].
+
+    Gazetas (1991), Table 1 (surface footing):
+
+    .. math:: K_z = \frac{2 G L}{1 - \nu}\,\big(0.73 + 1.54\,\chi^{0.75}\big),
+              \qquad \chi = \frac{A_b}{4 L^2}
+
+    with :math:`2L` the longer and :math:`2B` the shorter side, :math:`A_b = 4 L B`. It is
+    the default bearing stiffness of the presets' heels: the heel is a footing of the
+    share base's length and the heel's width on the trench floor. Assumptions: linear
+    elastic soil with the shear modulus at the strain level of the bearing (well below
+    the small-strain G0 for the settlements of tens of mm a plough heel sees); no
+    embedment factor (the trench floor is a free surface behind the share).
+
+    References: Gazetas, G. (1991) Formulas and charts for impedances of surface and
+    embedded foundations. J. Geotech. Eng. 117(9), 1363-1381.
+
+    Parameters
+    ----------
+    shear_modulus
+        G [Pa].
+    poisson_ratio
+        nu [-], 0 <= nu < 0.5.
+    length, width
+        Plan dimensions of the footing [m] (either order).
+    """
+    half_long, half_short = 0.5 * max(length, width), 0.5 * min(length, width)
+    ratio = half_long * half_short / half_long**2  # A_b / (4 L^2)
+    return 2.0 * shear_modulus * half_long / (1.0 - poisson_ratio) * (0.73 + 1.54 * ratio**0.75)
