@@ -54,18 +54,10 @@ def variants(base) -> list[tuple[str, dict]]:
         for points in (1, 3, 5)
     ]  # fmt: skip
     for factor in (0.25, 4.0):
-        out.append(
-            (
-                f"shoe k x{factor:g}",
-                {"plough.skids.contact_stiffness": skids.contact_stiffness * factor},
-            )
-        )
-        out.append(
-            (
-                f"heel k x{factor:g}",
-                {"plough.heel.contact_stiffness": heel.contact_stiffness * factor},
-            )
-        )
+        for element, section in (("shoe", "skids"), ("heel", "heel")):
+            stiffness = (skids if section == "skids" else heel).contact_stiffness
+            key = f"plough.{section}.contact_stiffness"
+            out.append((f"{element} k x{factor:g}", {key: stiffness * factor}))
     return out
 
 
