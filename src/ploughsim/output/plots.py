@@ -6,6 +6,8 @@ that plotting neither selects a global backend nor registers figures in pyplot's
 A panel whose variables are absent shows a "not available" note instead of data, NaN
 samples (for example the truncated tail of a diverged run) leave gaps in the lines, and a
 variable whose units cannot be converted to the plotted unit is skipped with a warning.
+Tick labels are plain numbers in the axis unit (no offset, no scale factor) and a channel
+that is constant to within rounding is drawn as constant (:func:`readable_axes`).
 """
 
 from __future__ import annotations
@@ -21,6 +23,9 @@ import xarray as xr
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import ScalarFormatter
+
+from ploughsim.output.axis_span import axis_span
 
 PLOT_DPI = 120
 KILONEWTONS_PER_TONNE_FORCE = 9.80665
@@ -106,7 +111,44 @@ def _series(
     ]
 
 
-def _draw_panel(axes: Axes, series: Series, x_label: str, y_label: str, title: str) -> bool:
+def plain_ticks(axes: Axes) -> None:
+    """Tick labels as plain numbers in the axis unit, on both axes of ``axes``.
+
+    Matplotlib's default formatter writes an offset ("1e-6 + 8e-1") or a scale factor
+    when the span is small against the values, which reads as a different quantity. An
+    axis labelled otherwise (named categories, dates) keeps its own formatter.
+    """
+    for axis in (axes.xaxis, axes.yaxis):
+        if type(axis.get_major_formatter()) is not ScalarFormatter:
+            continue
+        formatter = ScalarFormatter(useOffset=False)
+        formatter.set_scientific(False)
+        axis.set_major_formatter(formatter)
+
+
+def readable_axes(axes: Axes, unit: str) -> None:
+    """Plain tick labels, and the minimum span of :mod:`ploughsim.output.axis_span`.
+
+    Parameters
+    ----------
+    axes
+        Axes whose lines are all drawn; their y values decide the span.
+    unit
+        Unit of the vertical axis as drawn (``"kN"``, ``"degree"``, ``"m"``, ...).
+    """
+    plain_ticks(axes)
+    span = axis_span([line.get_ydata() for line in axes.get_lines()], unit)
+    if span.lower is None:
+        return
+    axes.set_ylim(span.lower, span.upper)
+    axes.text(
+        0.01, 0.04, span.constant, transform=axes.transAxes, color="dimgrey", fontsize="small"
+    )
+
+
+def _draw_panel(
+    axes: Axes, series: Series, x_label: str, y_label: str, title: str, unit: str
+) -> bool:
     """Draw lines with labels, legend and grid; return False if there was nothing to draw."""
     if len(axes.figure.axes) > 1:  # a lone panel would only repeat the figure title
         axes.set_title(title)
@@ -125,6 +167,7 @@ def _draw_panel(axes: Axes, series: Series, x_label: str, y_label: str, title: s
     axes.set_xlabel(x_label)
     axes.set_ylabel(y_label)
     axes.grid(True, alpha=0.4)
+    readable_axes(axes, unit)
     return True
 
 
@@ -162,7 +205,7 @@ def _panel_figure(
             for name, label in variables
             for line in _series(dataset, name, unit, x_values, label=label)
         ]
-        drawn.append(_draw_panel(axes, series, x_label, y_label, panel_title))
+        drawn.append(_draw_panel(axes, series, x_label, y_label, panel_title, unit))
     return figure, drawn
 
 
@@ -191,6 +234,7 @@ def plot_tow_force(dataset: xr.Dataset) -> Figure:
             ),
         )
         secondary.set_ylabel("tow force [tf]")
+        plain_ticks(secondary)
     return figure
 
 
@@ -211,14 +255,14 @@ def plot_trench_depth(dataset: xr.Dataset) -> Figure:
     x_values, x_label = _route_axis(dataset)
     figure, (share_axes, trench_axes) = _new_figure(dataset, "Share and trench depth", rows=2)
     share = _series(dataset, "share_depth", "m", x_values, label="share depth")
-    if _draw_panel(share_axes, share, x_label, "depth [m]", "Share depth"):
+    if _draw_panel(share_axes, share, x_label, "depth [m]", "Share depth", "m"):
         share_axes.invert_yaxis()
     trench: Series = []
     if "trench_distance" in dataset.variables:
         stations = _in_unit(dataset["trench_distance"], "m")
         trench = _series(dataset, "trench_depth", "m", stations, "trench_station", "cut trench")
     x_label = "trench distance along route [m]"
-    if _draw_panel(trench_axes, trench, x_label, "depth [m]", "Cut trench depth profile"):
+    if _draw_panel(trench_axes, trench, x_label, "depth [m]", "Cut trench depth profile", "m"):
         trench_axes.invert_yaxis()
     return figure
 

@@ -367,7 +367,7 @@ def build_replay(
             number={"suffix": " kN", "valueformat": ".4g"},
             title={"text": "tow force at the bridle"},
             gauge={
-                "axis": {"range": [0.0, top]},
+                "axis": {"range": [0.0, top], "exponentformat": "power"},  # "1.5k kN" misreads
                 "bar": {"color": "#1f4e9c"},
                 "threshold": (
                     {

@@ -5,7 +5,9 @@ together (:func:`ploughsim.report.decimate.envelope_indices`), so the report can
 horizontal axis of every figure between time and distance travelled with one switch and
 one pair of arrays per figure. Axis labels come from each variable's ``long_name`` and
 ``units``; forces are shown in kN. Channels missing from the results (older files, a run
-without a controller) are left out; a figure with none is not drawn.
+without a controller) are left out; a figure with none is not drawn. A panel whose
+channels are constant to within rounding is drawn over a minimum span and says so
+(:func:`ploughsim.report.figures.constant_axis`).
 """
 
 from __future__ import annotations
@@ -17,12 +19,14 @@ import plotly.graph_objects as go
 import xarray as xr
 from plotly.subplots import make_subplots
 
+from ploughsim.output.axis_span import label_unit
 from ploughsim.report.decimate import PLOT_SAMPLES, envelope_indices
 from ploughsim.report.figures import (
     PORT_COLOUR,
     STARBOARD_COLOUR,
     TEMPLATE,
     compact,
+    constant_axis,
     rounded_list,
 )
 from ploughsim.report.labels import axis_label, display_unit, variable_unit
@@ -262,6 +266,23 @@ def steering_panels(dataset: xr.Dataset) -> list[Panel]:
     return [panel]
 
 
+def drawn_values(panel: Panel) -> list[np.ndarray]:
+    """What the panel's y axis shows: each line, stacked areas as their running totals.
+
+    A stack is filled down to zero, so zero is part of what it draws.
+    """
+    drawn = []
+    totals: dict[str, np.ndarray] = {}
+    for trace in panel.traces:
+        if trace.stack is None:
+            drawn.append(trace.values)
+            continue
+        total = totals.get(trace.stack, np.zeros_like(trace.values, dtype=float))
+        totals[trace.stack] = total + np.nan_to_num(trace.values)
+        drawn += [totals[trace.stack], np.zeros(1)]
+    return drawn
+
+
 def history_figure(dataset: xr.Dataset, panels: list[Panel]) -> tuple[go.Figure, dict[str, dict]]:
     """The figure of ``panels`` against time, and both horizontal axes for the switch.
 
@@ -295,6 +316,7 @@ def history_figure(dataset: xr.Dataset, panels: list[Panel]) -> tuple[go.Figure,
                 col=1,
             )
         figure.update_yaxes(title_text=panel.label, row=row, col=1)
+        constant_axis(figure, drawn_values(panel), label_unit(panel.label), row)
     time_label = axis_label(dataset["time"], "time")
     figure.update_xaxes(title_text=time_label, row=len(panels), col=1)
     figure.update_layout(template=TEMPLATE, height=PANEL_HEIGHT * len(panels) + 90)
@@ -347,12 +369,14 @@ def trench_profile_figure(dataset: xr.Dataset) -> go.Figure | None:
                 line={"color": "#111", "dash": "dot", "width": 1},
             )
         )
+    elevation_label = axis_label(dataset["trench_floor_elevation"], "elevation")
     figure.update_layout(
         template=TEMPLATE,
         height=360,
         xaxis_title=axis_label(dataset["trench_distance"], "distance along the trench"),
-        yaxis_title=axis_label(dataset["trench_floor_elevation"], "elevation"),
+        yaxis_title=elevation_label,
     )
+    constant_axis(figure, [trace.y for trace in figure.data], label_unit(elevation_label))
     return figure
 
 

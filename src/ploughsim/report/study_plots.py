@@ -8,6 +8,8 @@ more give one heatmap over the first two for each combination of the others, up 
 :data:`MAXIMUM_SLICES`. A failed case is a red cross at its point, its reason on hover,
 and a highlighted row of the cases table. Scalars such as the sandwave study's flat-bed
 reference (``flat_<output>``) are drawn as a dashed line on the plot of their output.
+An output that is the same in every case is drawn over the minimum span of
+:mod:`ploughsim.output.axis_span` (a line's axis, a heatmap's colour scale) and says so.
 """
 
 from __future__ import annotations
@@ -20,7 +22,8 @@ import numpy as np
 import plotly.graph_objects as go
 import xarray as xr
 
-from ploughsim.report.figures import TEMPLATE
+from ploughsim.output.axis_span import axis_span
+from ploughsim.report.figures import TEMPLATE, constant_axis
 from ploughsim.report.labels import display_unit, format_number
 from ploughsim.report.loading import json_attribute
 from ploughsim.studies.sweep import CASE_VARIABLES
@@ -111,17 +114,18 @@ def cases(dataset: xr.Dataset) -> list[Case]:
     return listed
 
 
-def _output_label(variable: xr.DataArray) -> tuple[str, float]:
+def _output_label(variable: xr.DataArray) -> tuple[str, str, float]:
+    """Axis label, display unit and the factor to it."""
     unit, factor = display_unit(str(variable.attrs.get("units", "")))
     name = str(variable.attrs.get("long_name", variable.name))
-    return f"{name} [{unit}]", factor
+    return f"{name} [{unit}]", unit, factor
 
 
 def _line_figure(
     dataset: xr.Dataset, name: str, dim: str, failed: np.ndarray, reasons
 ) -> go.Figure:
     variable = dataset[name]
-    label, factor = _output_label(variable)
+    label, unit, factor = _output_label(variable)
     x = dataset[dim].values
     y = np.asarray(variable.transpose(dim).values, float) * factor
     figure = go.Figure(go.Scatter(x=x, y=y, mode="lines+markers", name=name))
@@ -139,10 +143,12 @@ def _line_figure(
                 hovertemplate="failed: %{text}<extra></extra>",
             )
         )
+    drawn = [y]
     reference = f"flat_{name}"
     if reference in dataset and dataset[reference].ndim == 0:
         value = float(dataset[reference].values) * factor
         if math.isfinite(value):
+            drawn.append(np.array([value]))
             figure.add_hline(
                 y=value,
                 line_dash="dash",
@@ -157,6 +163,7 @@ def _line_figure(
         yaxis_title=label,
         hovermode="closest",
     )
+    constant_axis(figure, drawn, unit)
     return figure
 
 
@@ -165,8 +172,10 @@ def _heatmap_figure(
 ) -> go.Figure:
     across, up = dims[0], dims[1]
     variable = dataset[name].isel(selection) if selection else dataset[name]
-    label, factor = _output_label(dataset[name])
+    label, unit, factor = _output_label(dataset[name])
     values = np.asarray(variable.transpose(up, across).values, float) * factor
+    # An output the same in every case gets one colour, not the full scale over its noise.
+    span = axis_span([values], unit)
     x = [_coordinate_text(v) for v in dataset[across].values]
     y = [_coordinate_text(v) for v in dataset[up].values]
     text = [[format_number(v, 4) if math.isfinite(v) else "" for v in row] for row in values]
@@ -178,7 +187,15 @@ def _heatmap_figure(
             text=text,
             texttemplate="%{text}",
             colorscale="Viridis",
-            colorbar={"title": {"text": label, "side": "right"}},
+            zmin=span.lower,
+            zmax=span.upper,
+            colorbar={
+                "title": {
+                    "text": f"{label}<br>{span.constant}" if span.constant else label,
+                    "side": "right",
+                },
+                "exponentformat": "power",
+            },
             hoverongaps=False,
             name=name,
         )

@@ -5,6 +5,8 @@ in :mod:`ploughsim.output.plots`, so that studies running in worker processes or
 test runner neither pick a global backend nor keep figures alive in pyplot's registry.
 Each PNG is written to a temporary sibling and renamed onto its name
 (:func:`ploughsim.output.atomic.atomic_file`): a reader never sees half a file.
+Axes read as those of a run's figures: plain tick labels and a minimum span for a result
+that is the same in every case (:func:`ploughsim.output.plots.readable_axes`).
 """
 
 from __future__ import annotations
@@ -19,6 +21,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ploughsim.output.atomic import atomic_file
+from ploughsim.output.axis_span import label_unit
+from ploughsim.output.plots import readable_axes
 
 PLOT_DPI = 120
 #: Forces are plotted in kilonewtons.
@@ -72,7 +76,12 @@ def study_title(dataset: xr.Dataset, study: str) -> str:
 
 
 def finish_axes(axes: Axes, x_label: str, y_label: str, title: str = "") -> None:
-    """Labels, grid and (if any line is labelled) a legend."""
+    """Labels, grid, readable ticks and (if any line is labelled) a legend.
+
+    Call it after drawing: the lines decide the vertical span, in the unit that ends
+    ``y_label`` (``"[kN]"``).
+    """
+    readable_axes(axes, label_unit(y_label))
     axes.set_xlabel(x_label)
     axes.set_ylabel(y_label)
     if title:
