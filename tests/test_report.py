@@ -22,6 +22,7 @@ from report_support import EXAMPLE, short_run
 from ploughsim.cli import main
 from ploughsim.report import ReportInputError, build_report, write_report
 from ploughsim.report.decimate import envelope_indices, uniform_indices
+from ploughsim.report.inputs import as_written
 from ploughsim.report.labels import format_number
 from ploughsim.report.loading import deck_record
 from ploughsim.report.replay import build_replay
@@ -129,6 +130,34 @@ def test_the_inputs_list_the_deck_with_units(run_report):
     ):
         cells = f'<code>{key}</code></td><td><span class="number">{value}</span></td><td>{unit}<'
         assert cells in inputs, key
+
+
+def test_the_inputs_show_the_deck_text_beside_the_si_value(run_report):
+    dataset, document = run_report
+    inputs = document[document.index('id="inputs"') : document.index('id="key-results"')]
+    for key, value, unit, written in (
+        ("plough.share.penetration_angle", "35", "deg", "35 deg"),  # from the preset
+        ("towline.length", "40", "m", "40 m"),  # from the deck file
+        ("towline.axial_stiffness", "6e+07", "N", "60 MN"),
+        # the short run changed the speed to 1 m/s: the deck's "300 m/h" is not shown
+        ("vessel.speed", "1", "m/s", ""),
+        ("towline.damping", "20000", "N s/m", ""),  # a bare number is SI already
+    ):
+        cells = (
+            f'<code>{key}</code></td><td><span class="number">{value}</span></td>'
+            f"<td>{unit}</td><td>{written}</td>"
+        )
+        assert cells in inputs, key
+    assert json.loads(dataset.attrs["deck_as_written"])["towline"]["length"] == "40 m"
+
+
+def test_the_deck_text_is_shown_only_where_it_means_the_stored_value():
+    written = {"plough": {"rated_tow_force": "350 tf", "body": {"tow_point": ["21 m", 0, 2.5]}}}
+    assert as_written(written, "plough.rated_tow_force", 3432327.5) == "350 tf"
+    assert as_written(written, "plough.rated_tow_force", 3.0e6) == ""  # changed since
+    assert as_written(written, "plough.body.tow_point", (21.0, 0.0, 2.5)) == "(21 m, 0, 2.5)"
+    assert as_written(written, "plough.mass", 180e3) == ""  # left to the preset or default
+    assert as_written({}, "plough.rated_tow_force", 3432327.5) == ""  # an older results file
 
 
 def test_key_results_equal_values_computed_from_the_dataset(run_report):

@@ -5,8 +5,9 @@ Dimensions: ``time`` [s]; ``skid`` and ``steering_cylinder`` (port, starboard);
 ``trench_station`` for the cut trench profile; ``towline_node`` (node 0 at the bridle) for
 the dynamic towline's shape at the output period. Every variable carries CF-style
 ``units`` and a ``long_name``; the Dataset attributes carry the package version, the
-engine and its settings, the canonical deck and its SHA-256, the events and how the run
-ended.
+engine and its settings, the canonical deck and its SHA-256, the deck as its file wrote
+it (``deck_as_written``: presets merged, quantities as their text, for the report), the
+events and how the run ended.
 """
 
 from __future__ import annotations
@@ -198,6 +199,7 @@ def build_dataset(scenario, rows, trench, events, termination, settings) -> xr.D
         "deck": scenario.canonical_json,
         "deck_sha256": scenario.sha256,
         "deck_source": str(scenario.source or ""),
+        "deck_as_written": scenario.as_written,
         "created": datetime.now(UTC).isoformat(timespec="seconds"),
         "events": json.dumps(events),
         "termination": termination,

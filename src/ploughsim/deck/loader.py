@@ -129,11 +129,17 @@ class Scenario:
         The validated, frozen deck.
     source
         Path of the TOML file, or ``None`` for a scenario made in code.
+    as_written
+        The deck as its file wrote it, presets merged in, as JSON: each value as in the
+        TOML (``"350 tf"``, not 3432327.5), so that the report can show both. Empty for a
+        scenario made in code. Values changed by :meth:`with_changes` keep their old
+        text here; a reader compares each text with the SI value before showing it.
     """
 
     deck: Deck
     source: Path | None = None
     _canonical: str = field(default="", repr=False, compare=False)
+    as_written: str = field(default="", repr=False, compare=False)
 
     def __post_init__(self) -> None:
         canonical = json.dumps(
@@ -171,7 +177,7 @@ class Scenario:
                     raise DeckError([(dotted, "no such section in the deck")])
                 target = target[key]
             target[leaf] = value  # a whole section given with a preset is resolved anew
-        return Scenario(validate_raw(data), self.source)
+        return Scenario(validate_raw(data), self.source, as_written=self.as_written)
 
     def output_directory(self) -> Path:
         """Results folder from ``output.directory``, relative to the deck file."""
@@ -196,4 +202,7 @@ def load_scenario(path: str | Path) -> Scenario:
         raise DeckError([("(file)", f"no such deck file: {path}")]) from None
     except tomllib.TOMLDecodeError as error:
         raise DeckError([("(file)", f"not valid TOML: {error}")]) from None
-    return Scenario(validate_raw(raw), path.resolve())
+    deck = validate_raw(raw)
+    # TOML dates have no JSON form; as text they still show as written.
+    as_written = json.dumps(_resolve_presets(raw), default=str)
+    return Scenario(deck, path.resolve(), as_written=as_written)

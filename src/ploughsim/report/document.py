@@ -120,6 +120,7 @@ def _inputs_body(record: DeckRecord) -> str:
                 f"<code>{_text(row.key)}</code>",
                 f'<span class="number">{_text(row.value)}</span>',
                 _text(row.unit),
+                _text(row.written),
                 _text(row.description),
             ]
             for row in section.rows
@@ -128,7 +129,7 @@ def _inputs_body(record: DeckRecord) -> str:
         parts.append(
             f"<details{' open' if section.name in ('plough', 'soil') else ''}>"
             f"<summary>{_text(section.name)}</summary>{notes}"
-            f"{_table(['key', 'value', 'unit', 'description'], rows)}</details>"
+            f"{_table(['key', 'value', 'unit', 'as written', 'description'], rows)}</details>"
         )
     return "".join(parts) or '<p class="note">The results carry no deck.</p>'
 

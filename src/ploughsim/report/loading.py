@@ -9,7 +9,7 @@ is refused with :class:`ReportInputError`, whose message the command line prints
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -81,11 +81,16 @@ class DeckRecord:
         report then shows the raw values and leaves out what needs the model.
     problem
         Why ``deck`` is ``None``; empty otherwise.
+    written
+        The deck as its file wrote it (``attrs["deck_as_written"]``: presets merged, each
+        value as in the TOML), or an empty dict for files written before it was stored
+        and for scenarios made in code.
     """
 
     raw: dict[str, Any]
     deck: Any
     problem: str = ""
+    written: dict[str, Any] = field(default_factory=dict)
 
 
 def deck_record(dataset: xr.Dataset) -> DeckRecord:
@@ -101,12 +106,15 @@ def deck_record(dataset: xr.Dataset) -> DeckRecord:
         return DeckRecord({}, None, f"the stored deck is not JSON ({error})")
     if not isinstance(raw, dict) or not raw:
         return DeckRecord({}, None, "the results carry no deck")
+    written = json_attribute(dataset, "deck_as_written", {})
+    written = written if isinstance(written, dict) else {}
     try:
-        return DeckRecord(raw, Deck.model_validate(raw))
+        return DeckRecord(raw, Deck.model_validate(raw), written=written)
     except ValidationError as error:
         first = error.errors(include_url=False)[0]
         where = ".".join(str(part) for part in first["loc"])
-        return DeckRecord(raw, None, f"the stored deck does not validate ({where}: {first['msg']})")
+        problem = f"the stored deck does not validate ({where}: {first['msg']})"
+        return DeckRecord(raw, None, problem, written)
 
 
 def json_attribute(dataset: xr.Dataset, name: str, default: Any) -> Any:

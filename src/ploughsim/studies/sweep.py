@@ -165,6 +165,7 @@ def scenario_provenance(scenario) -> dict[str, str]:
         "deck": scenario.canonical_json,
         "deck_sha256": scenario.sha256,
         "deck_source": str(scenario.source or ""),
+        "deck_as_written": scenario.as_written,
     }
 
 
