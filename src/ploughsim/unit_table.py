@@ -3,9 +3,11 @@
 Tow logs (:mod:`ploughsim.calibration.tow_log`) and vessel motion time series
 (:mod:`ploughsim.vessel.motion_series`) are both such tables: the first line that is not
 blank and does not start with ``#`` is the header, each column is ``name`` or
-``name [unit]``, the unit is converted with pint (:func:`ploughsim.units.to_si`), and every
-cell must be a finite number inside its column's range. Errors name the column, the data
-row and the file line, and say what is allowed.
+``name [unit]``, the unit is screened (:func:`ploughsim.quantity_text.check_quantity_text`:
+no powers of numbers, no invisible characters) and converted with pint
+(:func:`ploughsim.units.to_si`), and every cell must be a finite number inside its
+column's range. Errors name the column, the data row and the file line, and say what is
+allowed.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ploughsim.quantity_text import check_quantity_text
 from ploughsim.units import SI_UNITS, to_si
 
 _HEADER = re.compile(r"^\s*(?P<name>[^\[\]]*?)\s*(?:\[\s*(?P<unit>[^\[\]]*?)\s*\])?\s*$")
@@ -192,6 +195,7 @@ def read_unit_table(
         column = columns[name]
         unit = unit or column.default_unit
         try:
+            check_quantity_text(unit)  # the unit alone is quoted if refused, without "1 "
             factors[name] = to_si(f"1 {unit}", column.dimension)
         except ValueError as problem:
             raise error(

@@ -15,6 +15,8 @@ from functools import lru_cache
 
 import pint
 
+from ploughsim.quantity_text import check_quantity_text, excerpt
+
 #: SI unit each physical dimension is converted to, keyed by the name used in the schema.
 SI_UNITS: dict[str, str] = {
     "length": "m",
@@ -47,6 +49,47 @@ def registry() -> pint.UnitRegistry:
     return ureg
 
 
+def parse_quantity(text: str) -> pint.Quantity:
+    """Parse a quantity or unit string with pint, after :func:`check_quantity_text`.
+
+    Raises
+    ------
+    ValueError
+        If the string is refused by the screening or pint cannot read it; the message is
+        one line and quotes at most a short excerpt of the string.
+    """
+    stripped = check_quantity_text(text)
+    try:
+        return registry().Quantity(stripped)
+    except Exception as error:  # pint raises several unrelated types (and OverflowError)
+        reason = " ".join(str(error).split())[:120]
+        raise ValueError(f"cannot read {excerpt(text)} as a quantity ({reason})") from None
+
+
+def integer_digits(value: int) -> int:
+    """Number of decimal digits of an integer, also beyond the 4300 that ``str`` allows."""
+    try:
+        return len(str(abs(value)))
+    except ValueError:  # beyond str()'s limit: the logarithm is exact enough there
+        return int(math.log10(abs(value))) + 1
+
+
+def _number(value: int | float, target: str) -> float:
+    try:
+        return float(value)
+    except OverflowError:  # an integer beyond the float range
+        raise ValueError(
+            f"a {integer_digits(int(value))}-digit integer is too large for a quantity in {target}"
+        ) from None
+
+
+def _magnitude_in(quantity: pint.Quantity, target: str) -> float:
+    try:
+        return float(quantity.to(target).magnitude)
+    except OverflowError:
+        return math.inf  # refused as not finite below, with the value named
+
+
 def to_si(value: object, dimension: str) -> float:
     """Convert a deck value to a float in the SI unit of ``dimension``.
 
@@ -54,6 +97,8 @@ def to_si(value: object, dimension: str) -> float:
     ----------
     value
         A bare number (taken as SI already) or a string with units such as ``"300 m/h"``.
+        For an angle a string without a unit is radians; for a dimensionless ratio a unit
+        is refused (``"30 deg"`` is not a ratio, though pint would make it 0.52).
     dimension
         A key of :data:`SI_UNITS`.
 
@@ -65,32 +110,35 @@ def to_si(value: object, dimension: str) -> float:
     Raises
     ------
     ValueError
-        If the string cannot be parsed, has the wrong dimension, or the number is not
-        finite. The message names the expected unit so the deck error is actionable.
+        If the string is refused by :func:`ploughsim.quantity_text.check_quantity_text`,
+        cannot be parsed, has the wrong dimension, or the number is not finite. The
+        message names the expected unit so the deck error is actionable.
     """
     target = SI_UNITS[dimension]
     if isinstance(value, bool):
         raise ValueError(f"expected a number or a quantity in {target}, got a boolean")
     if isinstance(value, int | float):
-        number = float(value)
+        number = _number(value, target)
     elif isinstance(value, str):
-        ureg = registry()
-        try:
-            quantity = ureg.Quantity(value.strip())
-        except Exception as error:  # pint raises several unrelated types
-            raise ValueError(f"cannot read {value!r} as a quantity ({error})") from None
-        if dimension == "angle" and quantity.dimensionless and "deg" not in value:
+        quantity = parse_quantity(value)
+        unitless = quantity.units == registry().dimensionless
+        if dimension == "dimensionless" and not unitless:
+            raise ValueError(
+                f"must be a bare number (a ratio, no unit), got {excerpt(value)}; "
+                "e.g. 0.6, not '60 %' or '30 deg'"
+            )
+        if dimension == "angle" and unitless:
             # A bare number in a string ("0.5") is taken as SI, like a bare number.
-            number = float(quantity.magnitude)
+            number = _number(quantity.magnitude, target)
         else:
             try:
-                number = float(quantity.to(target).magnitude)
+                number = _magnitude_in(quantity, target)
             except pint.DimensionalityError:
                 raise ValueError(
-                    f"{value!r} has units of {quantity.dimensionality}, expected {target}"
+                    f"{excerpt(value)} has units of {quantity.dimensionality}, expected {target}"
                 ) from None
     else:
         raise ValueError(f"expected a number or a quantity in {target}, got {type(value).__name__}")
     if not math.isfinite(number):
-        raise ValueError(f"must be a finite number in {target}, got {value!r}")
+        raise ValueError(f"must be a finite number in {target}, got {excerpt(str(value))}")
     return number

@@ -44,14 +44,14 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import Field, field_validator
 
 from ploughsim.deck.quantities import Force, Velocity, angle, quantity
+from ploughsim.deck.section import Section
 from ploughsim.units import to_si
 
-
-class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+# The base shared by all deck sections (ploughsim.deck.section).
+_Section = Section
 
 
 NonNegativeDuration = quantity("time", ge=0.0, le=60.0)

@@ -9,8 +9,6 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
-import math
-import tomllib
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,19 +16,13 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from ploughsim.deck.deck_file import read_deck_file, screen_values
+from ploughsim.deck.errors import DeckError
 from ploughsim.deck.presets import load_preset, merge, soil_preset_for_model
+from ploughsim.deck.problems import problems_from_validation
 from ploughsim.deck.schema import Deck, Soil
 
 _PRESET_SECTIONS = {"plough": "ploughs", "soil": "soils"}
-
-
-class DeckError(ValueError):
-    """A deck was refused. ``problems`` holds one ``(dotted_key, message)`` per fault."""
-
-    def __init__(self, problems: list[tuple[str, str]]):
-        self.problems = problems
-        lines = [f"  {key}: {message}" for key, message in problems]
-        super().__init__("invalid deck:\n" + "\n".join(lines))
 
 
 def _soil_sections() -> tuple[type, ...]:
@@ -69,54 +61,16 @@ def _resolve_presets(raw: dict[str, Any]) -> dict[str, Any]:
     return resolved
 
 
-def _reject_non_finite(value: Any, path: str, problems: list[tuple[str, str]]) -> None:
-    # TOML admits nan and inf; a physical input never is, and pydantic would let them by.
-    if isinstance(value, float) and not math.isfinite(value):
-        problems.append((path, f"must be a finite number, got {value}"))
-    elif isinstance(value, dict):
-        for key, item in value.items():
-            _reject_non_finite(item, f"{path}.{key}" if path else str(key), problems)
-    elif isinstance(value, list):
-        for index, item in enumerate(value):
-            _reject_non_finite(item, f"{path}[{index}]", problems)
-
-
-def _format_location(location: tuple[Any, ...]) -> str:
-    parts: list[str] = []
-    for item in location:
-        if isinstance(item, int):
-            parts.append(f"[{item}]")
-        elif item in ("sand_cathie_wintgens", "clay_undrained", "wedge_mechanics"):
-            continue  # discriminated-union tag, not a key the user wrote
-        else:
-            parts.append(("." if parts else "") + str(item))
-    return "".join(parts) or "(deck)"
-
-
 def validate_raw(raw: dict[str, Any]) -> Deck:
     """Validate a raw deck mapping (presets not yet merged) and return the :class:`Deck`."""
-    resolved = _resolve_presets(raw)
-    problems: list[tuple[str, str]] = []
-    _reject_non_finite(resolved, "", problems)
+    problems = screen_values(raw)
     if problems:
         raise DeckError(problems)
+    resolved = _resolve_presets(raw)
     try:
         return Deck.model_validate(resolved)
     except ValidationError as error:
-        for item in error.errors(include_url=False):
-            message = item["msg"].removeprefix("Value error, ")
-            if item["type"] == "extra_forbidden":
-                message = "unknown key (not part of the deck schema; see `ploughsim schema`)"
-            elif item["type"] == "union_tag_invalid":
-                message = "unknown soil model; allowed: 'sand_cathie_wintgens', 'clay_undrained'"
-            location = _format_location(tuple(item["loc"]))
-            key, separator, rest = message.partition(": ")
-            if separator and "." in key and " " not in key:
-                # cross-field checks name their own key: "control.target_depth: ..."
-                location = key if location == "(deck)" else f"{location}.{key}"
-                message = rest
-            problems.append((location, message))
-        raise DeckError(problems) from None
+        raise DeckError(problems_from_validation(error, Deck)) from None
 
 
 @dataclass(frozen=True)
@@ -187,13 +141,8 @@ def load_scenario(path: str | Path) -> Scenario:
     Raises
     ------
     DeckError
-        If the file cannot be parsed or any key is wrong; the message names every key.
+        If the file is missing, a folder, not UTF-8 or not TOML, or any key is wrong; the
+        message names every key.
     """
     path = Path(path)
-    try:
-        raw = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise DeckError([("(file)", f"no such deck file: {path}")]) from None
-    except tomllib.TOMLDecodeError as error:
-        raise DeckError([("(file)", f"not valid TOML: {error}")]) from None
-    return Scenario(validate_raw(raw), path.resolve())
+    return Scenario(validate_raw(read_deck_file(path)), path.resolve())

@@ -1,23 +1,57 @@
 """Annotated float types for deck fields: unit conversion plus an allowed range.
 
 Each type converts a bare SI number or a unit string with :func:`ploughsim.units.to_si`
-and then applies a pydantic range constraint, so an error names both the key (pydantic
-supplies the dotted location) and the allowed range.
+and checks the allowed range, so an error names both the key (pydantic supplies the
+dotted location) and the range, with the value converted to the unit of the limit
+(``"300 km/h"`` is reported as 83.33 m/s against a limit of 1 m/s). The range is also
+kept as a pydantic constraint, which the JSON schema and the calibration's bounds read.
 """
 
 from __future__ import annotations
 
+import operator
 from dataclasses import dataclass
 from typing import Annotated
 
 from pydantic import AfterValidator, BeforeValidator, Field
 
-from ploughsim.units import to_si
+from ploughsim.quantity_text import excerpt
+from ploughsim.units import SI_UNITS, to_si
+
+#: Largest distance of a body-frame point from its origin (share tip or hinge) [m]: a
+#: plough is a few metres long, and a far-off point only makes the kinematics fail.
+MAXIMUM_BODY_OFFSET = 100.0
+
+#: How each pydantic range constraint reads in a message, and the test it makes.
+RANGE_WORDS = {"gt": "greater than", "ge": "at least", "lt": "less than", "le": "at most"}
+_HOLDS = {"gt": operator.gt, "ge": operator.ge, "lt": operator.lt, "le": operator.le}
 
 
-def _converter(dimension: str):
+def unit_label(dimension: str) -> str:
+    """The SI unit of ``dimension`` as written in messages (``kg/m3``; none for ratios)."""
+    unit = SI_UNITS[dimension]
+    return "" if unit == "dimensionless" else unit.replace("**", "").replace("*", " ")
+
+
+def range_text(dimension: str, range_constraints: dict[str, float]) -> str:
+    """The allowed range in words: ``greater than 0 m/s and at most 1 m/s``."""
+    unit = unit_label(dimension)
+    return " and ".join(
+        f"{RANGE_WORDS[name]} {limit:g} {unit}".rstrip()
+        for name, limit in range_constraints.items()
+    )
+
+
+def _converter(dimension: str, range_constraints: dict[str, float]):
     def convert(value: object) -> float:
-        return to_si(value, dimension)
+        number = to_si(value, dimension)
+        if not all(_HOLDS[name](number, limit) for name, limit in range_constraints.items()):
+            given = f" (from {excerpt(value)})" if isinstance(value, str) else ""
+            shown = f"{number:.4g} {unit_label(dimension)}".rstrip()
+            raise ValueError(
+                f"must be {range_text(dimension, range_constraints)}, got {shown}{given}"
+            )
+        return number
 
     return convert
 
@@ -32,13 +66,23 @@ def quantity(dimension: str, **range_constraints: float):
     **range_constraints
         pydantic numeric constraints (``gt``, ``ge``, ``lt``, ``le``) in SI units.
     """
-    return Annotated[float, BeforeValidator(_converter(dimension)), Field(**range_constraints)]
+    return Annotated[
+        float,
+        BeforeValidator(_converter(dimension, range_constraints)),
+        Field(**range_constraints),
+    ]
 
 
 def _vector3(value: object) -> tuple[float, float, float]:
     if not isinstance(value, list | tuple) or len(value) != 3:
         raise ValueError("expected a list of three lengths [x, y, z] in m (body frame)")
-    return tuple(to_si(component, "length") for component in value)  # type: ignore[return-value]
+    point = tuple(to_si(component, "length") for component in value)
+    if any(abs(component) > MAXIMUM_BODY_OFFSET for component in point):
+        raise ValueError(
+            f"every component must be within +/- {MAXIMUM_BODY_OFFSET:g} m (a point on the "
+            f"plough, in the body frame), got [{', '.join(f'{c:.4g}' for c in point)}] m"
+        )
+    return point  # type: ignore[return-value]
 
 
 def _positive_components(value: tuple[float, ...]) -> tuple[float, ...]:
@@ -105,5 +149,8 @@ def angle(minimum_degrees: float, maximum_degrees: float):
         return value
 
     return Annotated[
-        float, BeforeValidator(_converter("angle")), AfterValidator(check), AngleRange(low, high)
+        float,
+        BeforeValidator(_converter("angle", {})),
+        AfterValidator(check),
+        AngleRange(low, high),
     ]

@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from ploughsim.deck.control_schema import DepthControl, Route, SteeringControl, check_waypoints
 from ploughsim.deck.quantities import (
@@ -38,13 +38,12 @@ from ploughsim.deck.quantities import (
     quantity,
 )
 from ploughsim.deck.seabed_schema import SeabedSection
+from ploughsim.deck.section import KeyProblem, Section
 from ploughsim.deck.soil_profile_schema import SoilProfileSection
 
-
-class Section(BaseModel):
-    """Base of every deck section: frozen, unknown keys refused."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
+#: Largest ratio of share height to share width, or of width to height [-]: real shares
+#: are within about 1:10; far beyond, the generated surface degenerates.
+MAXIMUM_SHARE_ASPECT = 100.0
 
 
 class Body(Section):
@@ -119,6 +118,21 @@ class Share(Section):
     def _no_mouldboard(cls, value: object) -> object:
         # TOML has no null: `mouldboard = false` is how a deck takes out a preset's boards.
         return None if value is False else value
+
+    @model_validator(mode="after")
+    def _proportionate(self) -> Share:
+        # The surface degenerates when one dimension dwarfs the other; the geometry would
+        # then blame the smaller (normal) one, so the outsized key is named here.
+        sizes = {"height": self.height, "width": self.width}
+        larger, smaller = sorted(sizes, key=sizes.__getitem__, reverse=True)
+        if sizes[larger] > MAXIMUM_SHARE_ASPECT * sizes[smaller]:
+            raise KeyProblem(
+                larger,
+                f"must be at most {MAXIMUM_SHARE_ASPECT:g} x {smaller} "
+                f"({MAXIMUM_SHARE_ASPECT * sizes[smaller]:g} m for a {smaller} of "
+                f"{sizes[smaller]:g} m), got {sizes[larger]:.4g} m",
+            )
+        return self
 
 
 class Heel(Section):

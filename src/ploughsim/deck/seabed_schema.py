@@ -55,9 +55,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationInfo, field_validator
+from pydantic import BeforeValidator, Field, ValidationInfo, field_validator
 
 from ploughsim.deck.quantities import Density, NonNegativeLength, angle, quantity
+from ploughsim.deck.section import Section
 from ploughsim.terrain import (
     CompositeTerrain,
     GriddedBathymetry,
@@ -76,10 +77,8 @@ from ploughsim.units import to_si
 MAXIMUM_SANDWAVE_STEEPNESS = 0.2
 
 
-class _Section(BaseModel):
-    # Same conventions as ploughsim.deck.schema.Section; defined here because that module
-    # imports this one.
-    model_config = ConfigDict(extra="forbid", frozen=True)
+# The base shared by all deck sections (ploughsim.deck.section).
+_Section = Section
 
 
 def _pair_of_lengths(value: object) -> tuple[float, float]:

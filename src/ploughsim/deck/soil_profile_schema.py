@@ -88,9 +88,7 @@ from typing import Annotated, ClassVar, Literal
 
 import numpy as np
 from pydantic import (
-    BaseModel,
     BeforeValidator,
-    ConfigDict,
     Field,
     create_model,
     field_validator,
@@ -98,6 +96,7 @@ from pydantic import (
 )
 
 from ploughsim.deck.quantities import UnitWeight, quantity
+from ploughsim.deck.section import Section
 from ploughsim.soil.cpt import profile_from_cpt, read_cpt_ags4, read_cpt_csv
 from ploughsim.soil.profile import (
     ConstantProperty,
@@ -109,16 +108,14 @@ from ploughsim.soil.profile import (
     SoilProfile,
     TabulatedProperty,
 )
-from ploughsim.units import SI_UNITS, registry, to_si
+from ploughsim.units import SI_UNITS, parse_quantity, registry, to_si
 
 #: Depth below the top of an open last layer over which its properties are range-checked.
 OPEN_LAYER_CHECK_DEPTH = 10.0
 
 
-class _Section(BaseModel):
-    # Same conventions as ploughsim.deck.schema.Section; defined here because that module
-    # imports this one.
-    model_config = ConfigDict(extra="forbid", frozen=True)
+# The base shared by all deck sections (ploughsim.deck.section).
+_Section = Section
 
 
 def _gradient_converter(dimension: str):
@@ -128,7 +125,7 @@ def _gradient_converter(dimension: str):
     def convert(value: object) -> float:
         if isinstance(value, str):
             try:
-                parsed = registry().Quantity(value.strip())
+                parsed = parse_quantity(value)  # screened: no powers of numbers
                 per_metre = registry().Quantity(1.0, f"({target}) / m")
                 if parsed.dimensionality == per_metre.dimensionality:
                     number = float(parsed.to(f"({target}) / m").magnitude)

@@ -170,6 +170,17 @@ class PloughModel:
         deck = self.scenario.deck
         shallow, deep = self.reachable_depths()
         target = deck.control.target_depth
+        if math.isnan(shallow):  # no arm pose at all: the pins, not the depth, are wrong
+            raise DeckError(
+                [
+                    (
+                        "plough.skids.cylinder_body_pin",
+                        "no skid-arm pose keeps the shoe below the hinge with the depth "
+                        "cylinder between cylinder_minimum_length and cylinder_maximum_length; "
+                        "check the cylinder pins and lengths",
+                    )
+                ]
+            )
         if not (shallow <= target <= deep):
             raise DeckError(
                 [

@@ -23,6 +23,7 @@ from typing import Literal
 
 import numpy as np
 
+from ploughsim.quantity_text import check_quantity_text
 from ploughsim.soil import correlations
 from ploughsim.soil.profile import (
     DEFAULT_ADHESION_FACTOR,
@@ -150,6 +151,10 @@ class CPTProfile:
 def _unit_factor(unit: str, column: str, where: str) -> float:
     """Factor converting a value in ``unit`` to the SI unit of ``column``."""
     target = _SI[column]
+    try:
+        check_quantity_text(unit)  # before pint: a power such as 9**9**9 never finishes
+    except ValueError as problem:
+        raise CPTError(f"{column}: the unit of {where[:80]} {problem}") from None
     # AGS and spreadsheets write m2 for m**2, which pint needs spelt out; the raw text is
     # tried first so that a number such as 1e3 in the unit is left alone.
     for text in (unit.strip(), re.sub(r"([A-Za-z])(\d)", r"\1**\2", unit.strip())):
