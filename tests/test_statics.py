@@ -176,6 +176,28 @@ def test_settled_time_domain_matches_hand_statics(statics):
     assert np.hypot(joint[0], joint[2]) == pytest.approx(np.hypot(*on_arm), rel=0.01)
 
 
+def test_the_cable_plough_matches_hand_statics(tmp_path):
+    """The cable-plough preset at a cable depth (1.0 m) in dense sand, three-point shoes.
+
+    Before its skid geometry was revised the model matched these statics too, but the
+    cylinder carried -29 kN under a 27 kN skid load: a geometry, not a model, problem (the
+    preset's sources say what changed). Now it pushes, as a depth cylinder should.
+    """
+    text = (Path(__file__).parent.parent / "examples" / "flat_sand.toml").read_text()
+    text = text.replace("pipeline-plough-180t", "cable-plough-18t")
+    deck = tmp_path / "cable.toml"
+    deck.write_text(text.replace('target_depth = "2.0 m"', 'target_depth = "1.0 m"'))
+    scenario = ploughsim.load_scenario(deck).with_changes(
+        {"plough.heel.contact_points": 1, "towline.kind": "rigid"}
+    )
+    steady = ploughsim.steady_state(scenario)
+    tension, normal, thrust, on_arm, _ = closed_form(scenario, steady)
+    assert steady.tow_force == pytest.approx(tension, rel=0.01)
+    assert steady.skid_normal_force[0] == pytest.approx(normal, rel=0.01)
+    assert steady.depth_cylinder_force[0] == pytest.approx(thrust, rel=0.01)
+    assert thrust > 0.5 * normal  # the cylinder holds the skid down, not up
+
+
 def seed_equation_1(steady, scenario):
     """Eq. (1) of the seed paper, with its symbols mapped onto the solved geometry.
 
