@@ -3,4 +3,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-environment.sh
-exec .venv/bin/ploughsim run examples/onshore_field_trial.toml "$@"
+exec .venv/bin/ploughsim run examples/onshore_field_trial.toml --out out/onshore_field_trial "$@"

@@ -15,6 +15,7 @@ The vessel tow point is fixed ahead at a layback chosen from the towline's lengt
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +26,7 @@ from ploughsim.model.assembly import PloughModel
 from ploughsim.model.geometry import Configuration, configuration, depth_cylinder_length
 from ploughsim.model.loads import ARM_PORT, ARM_STARBOARD, BodyMotion, LoadSet, evaluate_loads
 from ploughsim.model.rotations import attitude_from_rotation, small_rotation_vector
+from ploughsim.model.towline import CatenaryTowline
 
 _STEP = 1e-6  # finite-difference step on the generalised coordinates [m or rad]
 
@@ -198,6 +200,9 @@ def _root_nearest_zero(function, limit: float = 1.2, samples: int = 241) -> floa
 
 #: Largest Newton step of the steady solve per unknown [m or rad].
 MAXIMUM_NEWTON_STEP = 10.0
+#: Wall-clock budget of the steady solve [s]: `check` and `run` must answer, not hang, on
+#: a deck whose laws make each residual slow (the iteration count is capped as well).
+STEADY_TIME_BUDGET = 30.0
 
 
 def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterations: int = 60):
@@ -208,16 +213,22 @@ def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterat
     """
     unknowns = start.copy()
     current = residual(unknowns)
+    deadline = time.monotonic() + STEADY_TIME_BUDGET
     for _ in range(iterations):
         norm = np.linalg.norm(current)
-        if norm < tolerance:
+        if norm < tolerance or time.monotonic() > deadline:
             break
         jacobian = np.empty((current.size, unknowns.size))
         for j in range(unknowns.size):
             step = np.zeros(unknowns.size)
             step[j] = 1e-7
             jacobian[:, j] = (residual(unknowns + step) - residual(unknowns - step)) / 2e-7
-        direction = np.linalg.solve(jacobian, -current)
+        try:
+            direction = np.linalg.solve(jacobian, -current)
+        except np.linalg.LinAlgError:
+            # a singular Jacobian: some input swamps the others (a damping of 1e300, a line
+            # kilometres long); the caller reports the equilibrium as not found
+            break
         # A nearly singular Jacobian (a contact or the catenary at a kink) can ask for a
         # step of kilometres: cap it at MAXIMUM_NEWTON_STEP per unknown (m or rad), then
         # backtrack as usual.
@@ -239,6 +250,19 @@ def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterat
         else:
             break
     return unknowns, current
+
+
+def _check_line_geometry(model: PloughModel, start: np.ndarray, vessel: np.ndarray) -> None:
+    """Refuse a hanging line whose vessel end is below the bridle: no catenary joins them."""
+    if not isinstance(model.towline, CatenaryTowline):
+        return
+    bridle = configuration(model.geometry, start[:9]).body.point(model.geometry.tow_point)
+    if vessel[2] <= bridle[2]:
+        raise SteadyStateError(
+            f"vessel.tow_point_height: a {model.scenario.deck.towline.kind} towline needs the "
+            f"vessel's tow point above the plough's bridle (z = {bridle[2]:.2f} m at the "
+            f"start); it is at z = {vessel[2]:.2f} m"
+        )
 
 
 def steady_state(scenario: Scenario, model: PloughModel | None = None) -> SteadyState:
@@ -278,7 +302,12 @@ def steady_state(scenario: Scenario, model: PloughModel | None = None) -> Steady
         forces = generalised_forces(loads, linear, angular) / scale
         return np.append(forces, (loads.parts["share_depth"] - target) / target)
 
-    unknowns, remainder = _damped_newton(residual, _initial_guess(model, vessel))
+    start = _initial_guess(model, vessel)
+    _check_line_geometry(model, start, vessel)
+    try:
+        unknowns, remainder = _damped_newton(residual, start)
+    except ValueError as error:  # a law that cannot be evaluated at the start itself
+        raise SteadyStateError(f"the start cannot be evaluated: {error}") from None
     if not np.all(np.isfinite(remainder)) or np.max(np.abs(remainder)) > 1e-8:
         raise SteadyStateError(
             "steady towing equilibrium not found: largest scaled residual "

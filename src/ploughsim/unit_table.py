@@ -67,6 +67,20 @@ class UnitTable:
     source: Path
 
 
+#: Most characters of a file's own text an error message quotes.
+EXCERPT_LENGTH = 40
+
+
+def excerpt(text: str, limit: int = EXCERPT_LENGTH) -> str:
+    """A short, escaped quotation of a file's text for an error message.
+
+    A deck may point at any file (a symlink to a secret, a binary): a message quotes at
+    most ``limit`` characters of it, with control and non-ASCII characters escaped.
+    """
+    shown = text if len(text) <= limit else text[:limit] + "..."
+    return ascii(shown)
+
+
 def row_label(row: int, line: int) -> str:
     """How an error names a data row: ``row 3 (line 5 of the file)``."""
     return f"row {row} (line {line} of the file)"
@@ -109,7 +123,7 @@ def _column_name(header: str, error: type[ValueError]) -> tuple[str, str | None]
     match = _HEADER.match(header)
     if match is None:
         raise error(
-            f"column header {header!r}: expected 'name' or 'name [unit]', e.g. 'speed [m/h]'"
+            f"column header {excerpt(header)}: expected 'name' or 'name [unit]', e.g. 'speed [m/h]'"
         )
     name = re.sub(r"[\s\-]+", "_", match["name"].strip().lower())
     unit = match["unit"]
@@ -121,6 +135,10 @@ def _records(path: Path, what: str, error: type[ValueError]):
         text = path.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
         raise error(f"no such {what}: {path}") from None
+    except IsADirectoryError:
+        raise error(f"{what} {path} is a folder, not a file") from None
+    except OSError as problem:
+        raise error(f"cannot read {what} {path}: {problem.strerror}") from None
     except UnicodeDecodeError as problem:
         raise error(f"{what} {path} is not UTF-8 text ({problem})") from None
     reader = csv.reader(io.StringIO(text, newline=""))
@@ -202,7 +220,7 @@ def read_unit_table(
         units[name] = unit
     missing = [name for name in required if name not in positions]
     if missing:
-        found = ", ".join(repr(cell.strip()) for cell in header)
+        found = excerpt(", ".join(cell.strip() for cell in header))
         raise error(
             f"missing column {', '.join(map(repr, missing))}: a {what} needs {needs}, each "
             f"optionally with a unit as in 'speed [m/h]'; the header (line {header_line}) "
@@ -221,14 +239,16 @@ def read_unit_table(
             try:
                 value = float(cell)
             except ValueError:
-                what_is_there = "is empty" if not cell else f"has {cell!r}, which is not a number"
+                what_is_there = (
+                    "is empty" if not cell else f"has {excerpt(cell)}, which is not a number"
+                )
                 raise error(
                     f"column {name!r}: {labels[row]} {what_is_there}; expected a number in "
                     f"[{units[name]}] ({columns[name].range_text()})"
                 ) from None
             if not math.isfinite(value):
                 raise error(
-                    f"column {name!r}: {labels[row]} has {cell!r}; expected "
+                    f"column {name!r}: {labels[row]} has {excerpt(cell)}; expected "
                     f"{columns[name].range_text()} (NaN and infinity are not allowed)"
                 )
             cells.append(cell)

@@ -723,8 +723,16 @@ def calibrate(
                 f"{name} is at its {bound} bound {estimate[index]:g}: its standard error and "
                 "confidence interval assume an interior optimum and are not valid"
             )
-    if solution.status <= 0:
+    converged = solution.status > 0
+    if not converged:
         warnings.append(f"the optimiser did not converge: {solution.message}")
+    elif not (math.isfinite(residual_sum) and np.all(np.isfinite(predicted))):
+        # least_squares stops "converged" at once when the cost overflows: not a fit
+        converged = False
+        warnings.append(
+            "the fit failed: the residuals are not finite numbers (the log's tow forces "
+            "are far outside what the model can predict)"
+        )
 
     quantile = float(stats.t.ppf(0.5 + CONFIDENCE_LEVEL / 2.0, degrees))
     total = float(np.sum((measured - measured.mean()) ** 2))
@@ -747,7 +755,7 @@ def calibrate(
         r_squared=1.0 - residual_sum / total if total > 0.0 else math.nan,
         number_of_points=count,
         degrees_of_freedom=degrees,
-        converged=bool(solution.status > 0),
+        converged=bool(converged),
         optimiser_message=str(solution.message),
         function_evaluations=int(solution.nfev),
         condition_number=condition,

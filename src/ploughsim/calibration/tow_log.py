@@ -7,7 +7,6 @@ lumped tow-force balance to them.
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -17,12 +16,15 @@ import numpy as np
 
 from ploughsim.unit_table import Column, check_column, read_unit_table
 
+#: Largest tow force a log may record [N]: 50 MN, ten times the pull of the largest
+#: ploughs and tugs; a larger value is a unit or logging error, not a tow.
+MAXIMUM_TOW_FORCE = 50e6
 #: Tow-log columns: physical dimension, the unit taken when the header gives none, and
 #: the allowed range in SI units (lower excluded, upper included).
 LOG_COLUMNS: dict[str, Column] = {
     "depth": Column("length", "m", 0.0, 10.0),
     "speed": Column("velocity", "m/s", 0.0, 3.0),
-    "tow_force": Column("force", "N", 0.0, math.inf),
+    "tow_force": Column("force", "N", 0.0, MAXIMUM_TOW_FORCE),
     "time": Column("time", "s"),
     "distance": Column("length", "m"),
 }
@@ -113,7 +115,7 @@ def read_tow_log(path: str | os.PathLike[str]) -> TowLog:
     ``speed``
         Forward speed V, default unit m/s; each in (0, 3] m/s.
     ``tow_force``
-        Horizontal tow force at the plough T, default unit N; each > 0.
+        Horizontal tow force at the plough T, default unit N; each in (0, 50] MN.
     ``time``, ``distance`` (optional)
         Default units s and m; any finite value.
 

@@ -41,9 +41,17 @@ def _vector3(value: object) -> tuple[float, float, float]:
     return tuple(to_si(component, "length") for component in value)  # type: ignore[return-value]
 
 
+#: Smallest principal moment of inertia accepted [kg m^2]: below it a body is so light in
+#: rotation against the contact stiffnesses that the implicit solver fails at t = 0.
+MINIMUM_INERTIA = 1.0
+
+
 def _positive_components(value: tuple[float, ...]) -> tuple[float, ...]:
-    if any(component <= 0.0 for component in value):
-        raise ValueError("every component must be greater than 0")
+    if any(not component >= MINIMUM_INERTIA for component in value):
+        shown = ", ".join(f"{component:g}" for component in value)
+        raise ValueError(
+            f"every component must be at least {MINIMUM_INERTIA:g} kg m2, got [{shown}]"
+        )
     return value
 
 
@@ -57,18 +65,22 @@ def _inertia3(value: object) -> tuple[float, float, float]:
     return tuple(to_si(component, "inertia") for component in value)  # type: ignore[return-value]
 
 
-#: Principal moments of inertia about the centre of gravity [kg m^2], all > 0.
+#: Principal moments of inertia about the centre of gravity [kg m^2], each at least
+#: :data:`MINIMUM_INERTIA`.
 Inertia = Annotated[
     tuple[float, float, float], BeforeValidator(_inertia3), AfterValidator(_positive_components)
 ]
 
 Length = quantity("length", gt=0.0)
 NonNegativeLength = quantity("length", ge=0.0)
-Mass = quantity("mass", gt=0.0)
+#: A mass [kg]: at least 1 kg (lighter parts make the system unsolvable at t = 0).
+Mass = quantity("mass", ge=1.0)
 Force = quantity("force", gt=0.0)
 Velocity = quantity("velocity", gt=0.0)
 Stiffness = quantity("stiffness", gt=0.0)
-Damping = quantity("damping", ge=0.0)
+#: A viscous damping [N s/m]: 0 to 1e9 N s/m (the presets use up to 2e6 N s/m; far more
+#: stalls the steady Newton and the time integration at t = 0).
+Damping = quantity("damping", ge=0.0, le=1.0e9)
 Density = quantity("density", gt=0.0)
 UnitWeight = quantity("unit_weight", gt=0.0, le=30000.0)
 Permeability = quantity("permeability", gt=0.0, le=1.0)

@@ -13,6 +13,7 @@ loading (angles in radians).
 from __future__ import annotations
 
 import math
+from pathlib import PurePath, PureWindowsPath
 from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
@@ -395,6 +396,10 @@ class Winch(Section):
         return points
 
 
+#: Longest towline accepted [m]: three times the deepest ocean, with margin.
+MAXIMUM_TOWLINE_LENGTH = 20_000.0
+
+
 class Towline(Section):
     """Towline between the plough bridle and the vessel tow point."""
 
@@ -402,7 +407,9 @@ class Towline(Section):
         description="rigid, elastic (straight spring), catenary (quasi-static, MoorPy) or "
         "dynamic (lumped-mass line, MoorDyn; starts from the catenary)"
     )
-    length: Length = Field(description="unstretched length [m]")
+    length: quantity("length", gt=0.0, le=MAXIMUM_TOWLINE_LENGTH) = Field(  # type: ignore[valid-type]
+        description="unstretched length, up to 20 km [m]"
+    )
     axial_stiffness: Force | None = Field(default=None, description="EA [N]")
     damping: Damping = Field(default=0.0, description="axial damping [N s/m]")
     submerged_weight_per_length: quantity("force_per_length", ge=0.0) = Field(  # type: ignore[valid-type]
@@ -515,6 +522,10 @@ class Control(Section):
     steering: SteeringControl = SteeringControl()
 
 
+#: Most time steps a run may take: 11.6 days at 10 ms, far inside the engine's int range.
+MAXIMUM_STEPS = 100_000_000
+
+
 class Solver(Section):
     """Time integration settings (implicit generalised-alpha in Exudyn)."""
 
@@ -534,8 +545,29 @@ class Solver(Section):
 class Output(Section):
     """What to write."""
 
-    directory: str = Field(default="out", description="results folder, relative to the deck")
+    directory: str = Field(
+        default="out",
+        description="results folder, relative to the deck and inside the deck's folder "
+        "(no absolute path, no '..'); the command line's --out overrides it",
+    )
     plots: bool = True
+
+    @field_validator("directory")
+    @classmethod
+    def _inside_the_deck_folder(cls, directory: str) -> str:
+        # A deck is data, not a licence to write anywhere: results stay beside it.
+        path = PurePath(directory)
+        if not directory.strip() or path.is_absolute() or PureWindowsPath(directory).anchor:
+            raise ValueError(
+                f"must be a relative folder inside the deck's folder, got {directory!r}"
+                " (give another place with --out)"
+            )
+        if ".." in PurePath(directory.replace("\\", "/")).parts:
+            raise ValueError(
+                f"must stay inside the deck's folder (no '..'), got {directory!r}"
+                " (give another place with --out)"
+            )
+        return directory
 
 
 class Deck(Section):
@@ -567,6 +599,23 @@ class Deck(Section):
             raise ValueError(
                 f"towline.winch: minimum_length ({shortest:g} m) <= towline.length "
                 f"({towline.length:g} m) <= maximum_length ({longest:g} m) is required"
+            )
+        return self
+
+    @model_validator(mode="after")
+    def _whole_steps(self) -> Deck:
+        # Exudyn needs at least one step, and counts steps in a C int.
+        steps = self.solver.duration / self.solver.time_step
+        if steps < 1.0:
+            raise ValueError(
+                f"solver.duration: must be at least one time step ({self.solver.time_step:g} s), "
+                f"got {self.solver.duration:g} s"
+            )
+        if steps > MAXIMUM_STEPS:
+            raise ValueError(
+                f"solver.duration: at most {MAXIMUM_STEPS:.0e} time steps are allowed "
+                f"({MAXIMUM_STEPS * self.solver.time_step:g} s at solver.time_step = "
+                f"{self.solver.time_step:g} s), got {self.solver.duration:g} s ({steps:.3g} steps)"
             )
         return self
 

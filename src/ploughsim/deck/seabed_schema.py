@@ -11,7 +11,7 @@ wave direction :math:`s = x\cos\theta + y\sin\theta`.
 A complete example::
 
     [seabed]
-    water_depth = "60 m"                  # depth of the datum z = 0; 0 = onshore
+    water_depth = "60 m"                  # depth of the datum z = 0; 0 = onshore, up to 11 km
     water_density = "1025 kg/m^3"
     longitudinal_slope = "2 deg"          # optional plane, each within +/-20 deg
     transverse_slope = "0 deg"
@@ -36,9 +36,11 @@ A complete example::
     [seabed.bathymetry]
     file = "bathy.nc"                     # .nc (NetCDF) or .csv/.xyz, relative to the deck
     variable = "elevation"                # NetCDF only; default elevation, else depth
-    spacing = "1 m"                       # .csv/.xyz only: grid spacing; default inferred
+    spacing = "1 m"                       # .csv/.xyz only: grid spacing; default inferred;
+                                          #   at most 4 million grid nodes
     origin = ["512300 m", "5801200 m"]    # file coordinates of the deck's x = y = 0
-    elevation_offset = "60 m"             # added to the file's elevation
+    elevation_offset = "60 m"             # added to the file's elevation (result within
+                                          #   +/- 12 km)
 
 ``kind`` ("flat", "slope" or "terrain") is optional and kept for older decks: it only
 checks that a ``"flat"`` bed has zero slopes. The other terms are accepted with any kind
@@ -55,9 +57,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
+import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationInfo, field_validator
 
-from ploughsim.deck.quantities import Density, NonNegativeLength, angle, quantity
+from ploughsim.deck.quantities import Density, angle, quantity
 from ploughsim.terrain import (
     CompositeTerrain,
     GriddedBathymetry,
@@ -71,6 +74,11 @@ from ploughsim.terrain import (
     read_bathymetry_xyz,
 )
 from ploughsim.units import to_si
+
+#: Deepest water accepted [m]: the deepest ocean (Challenger Deep, about 10.9 km).
+MAXIMUM_WATER_DEPTH = 11_000.0
+#: Largest bed elevation, up or down, a bathymetry file may give after its offset [m].
+MAXIMUM_ELEVATION = 12_000.0
 
 #: Largest sandwave height over wavelength accepted [-].
 MAXIMUM_SANDWAVE_STEEPNESS = 0.2
@@ -229,6 +237,12 @@ class BathymetrySection(_Section):
             raise ValueError(f"{key}.file: no such file: {path}") from None
         except (OSError, ValueError, KeyError) as error:
             raise ValueError(f"{key}.file: cannot read {path.name}: {error}") from None
+        extreme = float(np.max(np.abs(grid.elevation + self.elevation_offset)))
+        if extreme > MAXIMUM_ELEVATION:
+            raise ValueError(
+                f"{key}.file: elevations (with elevation_offset) must be within "
+                f"+/- {MAXIMUM_ELEVATION:g} m; {path.name} reaches {extreme:.3g} m"
+            )
         x_origin, y_origin = self.origin
         return GriddedBathymetry(
             grid.x - x_origin, grid.y - y_origin, grid.elevation + self.elevation_offset
@@ -241,7 +255,9 @@ class SeabedSection(_Section):
     kind: Literal["flat", "slope", "terrain"] | None = Field(
         default=None, description="optional; 'flat' requires zero slopes"
     )
-    water_depth: NonNegativeLength = Field(description="depth of the datum z = 0; 0 = onshore [m]")
+    water_depth: quantity("length", ge=0.0, le=MAXIMUM_WATER_DEPTH) = Field(  # type: ignore[valid-type]
+        description="depth of the datum z = 0, 0 (onshore) to 11 km [m]"
+    )
     water_density: Density = Field(default=1025.0, description="sea water density [kg/m3]")
     longitudinal_slope: angle(-20.0, 20.0) = Field(  # type: ignore[valid-type]
         default=0.0, description="rise of the bed along +x [rad]"

@@ -43,6 +43,12 @@ SEA_WATER_UNIT_WEIGHT = 1025.0 * 9.80665
 #: they are singular at the seabed and uncalibrated in the top decimetres.
 MINIMUM_EFFECTIVE_STRESS = 1e3
 
+#: Largest reading accepted in each column [SI]: qc 200 MPa (above the hardest cemented
+#: sands a cone meets), fs and u2 100 MPa (generous: a few MPa is already high), depth
+#: 200 m; beyond these a reading is a unit or data error, and the correlations would give
+#: strengths the share laws cannot balance.
+MAXIMUM_READING: dict[str, float] = {"depth": 200.0, "qc": 200e6, "fs": 100e6, "u2": 100e6}
+
 #: Units assumed for CSV columns whose header carries none.
 CSV_DEFAULT_UNITS: dict[str, str] = {"depth": "m", "qc": "MPa", "fs": "kPa", "u2": "kPa"}
 
@@ -254,6 +260,17 @@ def _check_readings(data: Mapping[str, list[float] | np.ndarray], label) -> None
             f"qc: {label('qc')} must be >= 0 (cone resistance), got {qc[row - 1] / 1e6:g} MPa "
             f"at row {row}"
         )
+    for name, largest in MAXIMUM_READING.items():
+        values = np.abs(np.asarray(data.get(name, []), float))
+        with np.errstate(invalid="ignore"):  # u2 may hold nan (not measured)
+            above = np.flatnonzero(values > largest)
+        if above.size:
+            row = int(above[0]) + 1
+            scale, unit = (1.0, "m") if name == "depth" else (1e6, "MPa")
+            raise CPTError(
+                f"{name}: {label(name)} must be at most {largest / scale:g} {unit} "
+                f"({_MEANING[name]}), got {values[row - 1] / scale:g} {unit} at row {row}"
+            )
 
 
 def read_cpt_ags4(

@@ -34,6 +34,10 @@ import numpy as np
 from ploughsim.terrain.base import HeightField, require
 
 _METRES = {"m", "metre", "metres", "meter", "meters"}
+#: Most grid nodes a bathymetry may have (a 2000 x 2000 grid): the scalar fast path keeps
+#: the grid as Python floats, about 32 bytes a node, and gridding scattered points costs
+#: more again; a finer request (``spacing = "1 mm"`` over a route) would exhaust memory.
+MAXIMUM_GRID_NODES = 4_000_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -197,6 +201,7 @@ def read_bathymetry_netcdf(path: str | Path, variable: str | None = None) -> Gri
             units = str(source.attrs.get("units", "m")).strip().lower()
             if units not in _METRES:
                 raise ValueError(f"{path.name}: {name!r} must be in metres, got units {units!r}")
+        _check_node_count(data.sizes["x"], data.sizes["y"], path)
         data = data.sortby("x").sortby("y").transpose("x", "y").load()
         elevation = np.asarray(data.values, dtype=float)
         if variable.lower() == "depth" or str(data.attrs.get("positive", "")).lower() == "down":
@@ -247,6 +252,7 @@ def read_bathymetry_xyz(path: str | Path, spacing: float | None = None) -> Gridd
     outside the hull take the nearest sounding. The grid spans the bounding box.
     """
     from scipy.interpolate import griddata
+    from scipy.spatial import QhullError
 
     path = Path(path)
     points = _read_points(path)
@@ -254,23 +260,69 @@ def read_bathymetry_xyz(path: str | Path, spacing: float | None = None) -> Gridd
     if spacing is None:
         on_grid = _as_regular_grid(x, y, z)
         if on_grid is not None:
+            _check_node_count(on_grid[0].size, on_grid[1].size, path)
             return GriddedBathymetry(*on_grid)
-        area = float(np.ptp(x) * np.ptp(y))
-        if area <= 0.0:
-            raise ValueError(f"{path.name}: the points lie on a line; a grid needs an area")
+    area = float(np.ptp(x) * np.ptp(y))
+    if area <= 0.0 or _collinear(x, y):  # no triangle to interpolate in (Qhull would fail)
+        raise ValueError(f"{path.name}: the points lie on a line; a grid needs an area")
+    if spacing is None:
         spacing = math.sqrt(area / x.size)
     if not spacing > 0.0:
         raise ValueError(f"spacing must be greater than 0 m, got {spacing!r} m")
-    grid_x = np.linspace(x.min(), x.max(), max(2, round(np.ptp(x) / spacing) + 1))
-    grid_y = np.linspace(y.min(), y.max(), max(2, round(np.ptp(y) / spacing) + 1))
+    count_x = max(2, round(np.ptp(x) / spacing) + 1)
+    count_y = max(2, round(np.ptp(y) / spacing) + 1)
+    _check_node_count(count_x, count_y, path, spacing)
+    grid_x = np.linspace(x.min(), x.max(), count_x)
+    grid_y = np.linspace(y.min(), y.max(), count_y)
     nodes_x, nodes_y = np.meshgrid(grid_x, grid_y, indexing="ij")
-    elevation = griddata((x, y), z, (nodes_x, nodes_y), method="linear")
+    try:
+        elevation = griddata((x, y), z, (nodes_x, nodes_y), method="linear")
+    except QhullError as error:  # degenerate beyond collinearity (all but a few repeated)
+        first_line = str(error).strip().splitlines()[0][:80]
+        raise ValueError(f"{path.name}: cannot triangulate the points ({first_line})") from None
     outside = ~np.isfinite(elevation)
     if outside.any():
         elevation[outside] = griddata(
             (x, y), z, (nodes_x[outside], nodes_y[outside]), method="nearest"
         )
     return GriddedBathymetry(grid_x, grid_y, elevation)
+
+
+def _check_node_count(count_x: float, count_y: float, path: Path, spacing=None) -> None:
+    nodes = float(count_x) * float(count_y)
+    if nodes > MAXIMUM_GRID_NODES:
+        asked = "" if spacing is None else f" at a spacing of {spacing:g} m"
+        raise ValueError(
+            f"{path.name}: the grid{asked} would have {nodes:.3g} nodes; at most "
+            f"{MAXIMUM_GRID_NODES:.0e} are allowed (give a coarser spacing)"
+        )
+
+
+def _collinear(x: np.ndarray, y: np.ndarray) -> bool:
+    """Whether every point lies on one line (no triangle to grid from), within rounding."""
+    centred = np.column_stack([x - x.mean(), y - y.mean()])
+    singular = np.linalg.svd(centred, compute_uv=False)
+    return bool(singular[-1] <= 1e-9 * singular[0])
+
+
+def sounding_conflicts(points: np.ndarray) -> int:
+    """Number of positions sounded more than once with different heights.
+
+    Gridding keeps one of them without saying which: :func:`ploughsim.preconditions`
+    warns about them.
+    """
+    _, inverse = np.unique(points[:, :2], axis=0, return_inverse=True)
+    inverse = inverse.ravel()
+    low = np.full(inverse.max() + 1, np.inf)
+    high = np.full(inverse.max() + 1, -np.inf)
+    np.minimum.at(low, inverse, points[:, 2])
+    np.maximum.at(high, inverse, points[:, 2])
+    return int(np.count_nonzero(high > low))
+
+
+def read_points(path: str | Path) -> np.ndarray:
+    """The x, y, z soundings of a text bathymetry file, shape (n, 3) [m], z up."""
+    return _read_points(Path(path))
 
 
 def _read_points(path: Path) -> np.ndarray:
