@@ -2,7 +2,8 @@
 
 Exit codes: 0 success; 2 the deck was refused (nothing written), or for ``report`` the
 file is missing, unreadable or not ploughsim results; 3 the run diverged (results up to
-the failure written); 1 any other failure.
+the failure written), or for ``calibrate`` the fit failed (its outputs written, no
+calibrated deck); 1 any other failure.
 """
 
 from __future__ import annotations
@@ -101,26 +102,20 @@ def _report(arguments) -> int:
 
 def _check(arguments) -> int:
     from ploughsim.deck.loader import DeckError, load_scenario
-    from ploughsim.model.assembly import PloughModel
-    from ploughsim.model.slope_check import slope_warnings
-    from ploughsim.model.towing_limits import towing_limit_warnings
-    from ploughsim.steady import SteadyStateError, steady_state
+    from ploughsim.preconditions import check_run_preconditions
+    from ploughsim.steady import SteadyStateError
 
+    # the same validations as run before its first step, so that valid means runnable
     try:
         scenario = load_scenario(arguments.deck)
-        model = PloughModel.from_scenario(scenario)
+        warnings = check_run_preconditions(scenario)
     except DeckError as error:
         print(error, file=sys.stderr)
         return EXIT_DECK_ERROR
-    try:
-        steady = steady_state(scenario, model)
-        start_x = float(steady.coordinates[0])
     except SteadyStateError as error:
-        print(f"warning: no steady towing state to start a run from: {error}")
-        steady, start_x = None, 0.0
-    for message in slope_warnings(model, start_x):
-        print(f"warning: {message}")
-    for message in [] if steady is None else towing_limit_warnings(scenario.deck, steady):
+        print(f"no steady towing state to start a run from: {error}", file=sys.stderr)
+        return EXIT_DECK_ERROR
+    for message in warnings:
         print(f"warning: {message}")
     print(f"{arguments.deck}: valid (sha256 {scenario.sha256})")
     return 0
@@ -166,7 +161,10 @@ def _calibrate(arguments) -> int:
 
     try:
         scenario = load_scenario(arguments.deck)
-        log = read_tow_log(arguments.log)
+        try:
+            log = read_tow_log(arguments.log)
+        except TowLogError as error:  # the log's own message may not say which file
+            raise TowLogError(f"tow log {arguments.log}: {error}") from None
         fit = arguments.fit.split(",") if arguments.fit else None
         result = calibrate(scenario, log, fit=fit, fixed=_parse_fixed(arguments.fix))
     except (DeckError, TowLogError, CalibrationError, ValueError) as error:
@@ -175,10 +173,13 @@ def _calibrate(arguments) -> int:
     out = Path(arguments.out)
     files = write_outputs(out, log, result)
     print(result.summary_text())
-    if arguments.write_deck:
+    if arguments.write_deck and result.converged:
         write_calibrated_deck(Path(arguments.deck), result, Path(arguments.write_deck))
         print(f"calibrated deck written to {arguments.write_deck}")
     print(f"calibration written to {out}/ ({', '.join(sorted(p.name for p in files))})")
+    if not result.converged:  # a failed fit is not a result to build on
+        print(f"calibration failed: {'; '.join(result.warnings[-1:])}", file=sys.stderr)
+        return EXIT_DIVERGED
     return 0
 
 
