@@ -46,13 +46,35 @@ def failing_case(point):
     return analytic_case(point)
 
 
-def counted_case(point, counter, slow_from=math.inf):
-    """Append the point to the counter file, then compute; slow from index ``slow_from``."""
+#: Longest a held case waits for its release file [s] (a test that fails to release it
+#: must not leave the shared cluster's workers busy for ever).
+HOLD_LIMIT = 60.0
+
+
+def slow_to_exit_case(point):
+    """A case whose worker process takes 4.5 s to tear down (as on a loaded machine)."""
+    import atexit
+
+    atexit.register(time.sleep, 4.5)
+    return {"square": float(point["index"]) ** 2}
+
+
+def counted_case(point, counter, slow_from=math.inf, release=None):
+    """Append the point to the counter file, then compute; slow from index ``slow_from``.
+
+    With ``release`` (a path), the slow cases wait until that file exists instead of
+    sleeping 2 s: they cannot finish before the test has done what it waits for.
+    """
     with open(counter, "a", encoding="utf-8") as stream:
         stream.write(json.dumps(point) + "\n")
     if "index" not in point:
         return analytic_case(point)
-    time.sleep(2.0 if point["index"] >= slow_from else 0.02)
+    if point["index"] >= slow_from and release is not None:
+        deadline = time.monotonic() + HOLD_LIMIT
+        while not os.path.exists(release) and time.monotonic() < deadline:
+            time.sleep(0.01)
+    else:
+        time.sleep(2.0 if point["index"] >= slow_from else 0.02)
     return {"square": float(point["index"]) ** 2, "infinite": math.inf}
 
 
@@ -135,10 +157,13 @@ def test_an_interrupted_sweep_resumes_with_the_missing_cases_only(scheduler, tmp
     axis = SweepAxis("index", list(range(6)))
     store = tmp_path / "store"
     first_counter, second_counter = tmp_path / "first.txt", tmp_path / "second.txt"
+    # Cases 3 to 5 are held until the interrupt has arrived, so the sweep cannot finish
+    # first however slowly the watcher thread is scheduled on a loaded machine.
+    release = tmp_path / "release"
 
     def interrupt_after_two_cases():
         # Ctrl-C at the client while the slow cases run on the workers.
-        deadline = time.monotonic() + 20.0
+        deadline = time.monotonic() + HOLD_LIMIT
         while time.monotonic() < deadline:
             if len(list((store / CASES_FOLDER).glob("case-*.json"))) >= 2:
                 _thread.interrupt_main()
@@ -147,14 +172,19 @@ def test_an_interrupted_sweep_resumes_with_the_missing_cases_only(scheduler, tmp
 
     watcher = threading.Thread(target=interrupt_after_two_cases, daemon=True)
     watcher.start()
-    with pytest.raises(KeyboardInterrupt):
-        run_sweep(
-            functools.partial(counted_case, counter=first_counter, slow_from=3),
-            [axis],
-            store=store,
-            scheduler=scheduler,
-            progress=False,
-        )
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run_sweep(
+                functools.partial(
+                    counted_case, counter=first_counter, slow_from=3, release=release
+                ),
+                [axis],
+                store=store,
+                scheduler=scheduler,
+                progress=False,
+            )
+    finally:
+        release.touch()  # the held cases end; the workers are free for the resume
     watcher.join()
     stored = sorted((store / CASES_FOLDER).glob("case-*.json"))
     assert 2 <= len(stored) < 6
@@ -268,3 +298,24 @@ def test_bad_axes_and_arguments_are_refused_before_anything_runs(tmp_path):
     with pytest.raises(ValueError, match="own attributes"):
         run_sweep(analytic_case, [DEPTH], store=tmp_path, provenance={"workers": 3})
     assert point_hash({"a": 1}) == point_hash({"a": 1.0}) != point_hash({"a": 2.0})
+
+
+def test_a_local_cluster_closes_without_killing_its_workers(tmp_path):
+    # Dask kills a worker still alive 4 s into its close, with a warning from its nanny.
+    import logging
+
+    class Collect(logging.Handler):
+        def emit(self, record):
+            messages.append(record.getMessage())
+
+    messages: list[str] = []
+    handler = Collect(logging.WARNING)
+    nanny_logger = logging.getLogger("distributed.nanny")
+    nanny_logger.addHandler(handler)
+    try:
+        axis = SweepAxis("index", [0])
+        result = run_sweep(slow_to_exit_case, [axis], store=tmp_path, workers=1, progress=False)
+    finally:
+        nanny_logger.removeHandler(handler)
+    assert result["square"].values.tolist() == [0.0]
+    assert not [message for message in messages if "killing" in message]

@@ -33,6 +33,7 @@ guard their entry point with ``if __name__ == "__main__":`` since workers are sp
 
 from __future__ import annotations
 
+import asyncio
 import functools
 import hashlib
 import itertools
@@ -60,6 +61,9 @@ from ploughsim.output.writers import json_safe, netcdf_safe_attributes, write_ne
 from ploughsim.version import __version__
 
 CASES_FOLDER = "cases"
+#: Time a local worker process is given to exit at the end of a sweep, of which Dask
+#: waits 80 % before it kills the process [s].
+WORKER_EXIT_TIMEOUT = 60.0
 DATASET_FILENAME = "sweep.nc"
 #: Per-case variables of the Dataset; case functions may not use these output names.
 CASE_VARIABLES = ("status", "failure_reason", "wall_time")
@@ -318,6 +322,20 @@ def _describe(function: Callable) -> str:
     return f"{module}.{getattr(function, '__qualname__', repr(function))}"
 
 
+def _close_local_workers(cluster) -> None:
+    """Close the worker processes of our local cluster, giving each time to exit.
+
+    The cluster's own close gives a worker 4 s before it kills it with the warning
+    "Worker process still alive after 4.0 seconds, killing", which a loaded machine (many
+    imports to tear down, shared cores) overruns; closed here first, they are gone by then.
+    """
+
+    async def close_all(nannies):
+        await asyncio.gather(*(nanny.close(timeout=WORKER_EXIT_TIMEOUT) for nanny in nannies))
+
+    cluster.sync(close_all, list(cluster.workers.values()))
+
+
 def _compute(
     case_function, points, pending, records, cases, provenance, *, workers, scheduler, progress
 ):
@@ -375,6 +393,8 @@ def _compute(
             # Stored, so let the cluster forget it: otherwise a worker that dies later (a
             # crashing case) takes finished results with it and the scheduler recomputes them.
             future.release()
+        if scheduler is None:  # only after a complete sweep: an interrupt leaves at once
+            _close_local_workers(cluster)
         return run
 
 
