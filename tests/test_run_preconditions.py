@@ -221,13 +221,26 @@ def test_an_output_directory_outside_the_deck_folder_is_refused(tmp_path, capsys
         )
 
 
-def test_a_foreign_file_is_not_echoed(tmp_path, capsys):
+SECRET = "SECRET-PASSWORD-HASH-0123456789-abcdefghijklmnop"
+
+
+@pytest.mark.parametrize(
+    ("example", "link", "changes", "key"),
+    [
+        ("flat_sand.toml", "motion.csv", {"vessel.motion_file": "motion.csv"}, "vessel"),
+        ("flat_sand.toml", "bed.csv", bathymetry("bed.csv"), "seabed.bathymetry.file"),
+        ("cpt_profile.toml", "cpt/synthetic_cpt.csv", {}, "soil.profile"),
+    ],
+    ids=["motion-file", "bathymetry", "cpt"],
+)
+def test_a_foreign_file_is_not_echoed(tmp_path, capsys, example, link, changes, key):
     secret = tmp_path / "secret.txt"
-    secret.write_text("root:SECRET-PASSWORD-HASH-0123456789-abcdefghijklmnop:0:0\nx\n")
-    (tmp_path / "motion.csv").symlink_to(secret)
-    deck = write_deck(tmp_path, "flat_sand.toml", {"vessel.motion_file": "motion.csv"})
-    message = refused(capsys, ["check", str(deck)], "vessel.motion_file")
-    assert "SECRET-PASSWORD-HASH-0123456789-abcdefghijklmnop" not in message
+    secret.write_text(f"root:{SECRET}:0:0\nx,{SECRET}\ndepth,qc,fs\n0.1,{SECRET},1\n")
+    (tmp_path / link).parent.mkdir(exist_ok=True)
+    (tmp_path / link).symlink_to(secret)
+    deck = write_deck(tmp_path, example, changes)
+    message = refused(capsys, ["check", str(deck)], key)
+    assert "SECRET" not in message  # not even a part of the line
     assert len(message.splitlines()) <= 2
 
 
@@ -245,3 +258,21 @@ def test_the_steady_solve_stops_at_its_time_budget(tmp_path, capsys, monkeypatch
     monkeypatch.setattr(steady, "STEADY_TIME_BUDGET", 0.0)  # as if every residual were slow
     deck = write_deck(tmp_path, "flat_sand.toml", {})
     refused(capsys, ["check", str(deck)], "no steady towing state", "equilibrium not found")
+
+
+def test_check_gives_up_at_its_time_limit(tmp_path, capsys, monkeypatch):
+    import time
+
+    import ploughsim.cli
+    import ploughsim.preconditions
+
+    def never_ending(scenario):
+        while True:  # a deck whose model never finishes building
+            time.sleep(0.01)
+
+    monkeypatch.setattr(ploughsim.cli, "CHECK_TIME_LIMIT", 0.5)
+    monkeypatch.setattr(ploughsim.preconditions, "check_run_preconditions", never_ending)
+    deck = write_deck(tmp_path, "flat_sand.toml", {})
+    started = time.monotonic()
+    refused(capsys, ["check", str(deck)], "not checked", "longer than 0.5 s")
+    assert time.monotonic() - started < 10.0

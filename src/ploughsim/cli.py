@@ -15,6 +15,8 @@ from pathlib import Path
 
 EXIT_DECK_ERROR = 2
 EXIT_DIVERGED = 3
+#: Longest ``check`` may take [s]; beyond it the deck is refused as uncheckable, not hung on.
+CHECK_TIME_LIMIT = 50.0
 
 
 def _summary_table(summary: dict) -> str:
@@ -102,18 +104,22 @@ def _report(arguments) -> int:
 
 def _check(arguments) -> int:
     from ploughsim.deck.loader import DeckError, load_scenario
-    from ploughsim.preconditions import check_run_preconditions
+    from ploughsim.preconditions import CheckTimeout, check_run_preconditions, time_limit
     from ploughsim.steady import SteadyStateError
 
     # the same validations as run before its first step, so that valid means runnable
     try:
-        scenario = load_scenario(arguments.deck)
-        warnings = check_run_preconditions(scenario)
+        with time_limit(CHECK_TIME_LIMIT):
+            scenario = load_scenario(arguments.deck)
+            warnings = check_run_preconditions(scenario)
     except DeckError as error:
         print(error, file=sys.stderr)
         return EXIT_DECK_ERROR
     except SteadyStateError as error:
         print(f"no steady towing state to start a run from: {error}", file=sys.stderr)
+        return EXIT_DECK_ERROR
+    except CheckTimeout as error:
+        print(f"{arguments.deck}: not checked: {error}", file=sys.stderr)
         return EXIT_DECK_ERROR
     for message in warnings:
         print(f"warning: {message}")

@@ -11,6 +11,9 @@ bathymetry grid, soundings repeated with other heights.
 
 from __future__ import annotations
 
+import signal
+import threading
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +25,38 @@ from ploughsim.model.towing_limits import towing_limit_warnings
 from ploughsim.steady import SteadyState, steady_state
 from ploughsim.terrain import GriddedBathymetry
 from ploughsim.terrain.bathymetry import read_points, sounding_conflicts
+
+
+class CheckTimeout(RuntimeError):
+    """The checks did not finish within their time limit."""
+
+
+@contextmanager
+def time_limit(seconds: float):
+    """Raise :class:`CheckTimeout` in the block once ``seconds`` of wall-clock time pass.
+
+    A timer signal (SIGALRM) interrupts whatever Python code runs, so that no deck makes
+    ``check`` hang; compiled code is interrupted when it returns to Python. Outside the
+    main thread of a POSIX process, where signals cannot be set, there is no limit.
+    """
+    usable = hasattr(signal, "SIGALRM") and threading.current_thread() is threading.main_thread()
+    if not usable:
+        yield
+        return
+
+    def expire(signal_number, frame):
+        raise CheckTimeout(
+            f"the checks took longer than {seconds:g} s (a file or value makes the model "
+            "too slow to build or to solve)"
+        )
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 def check_run_preconditions(scenario: Scenario) -> list[str]:

@@ -69,6 +69,8 @@ class UnitTable:
 
 #: Most characters of a file's own text an error message quotes.
 EXCERPT_LENGTH = 40
+#: Most characters quoted of a header cell that is not a column name at all.
+SHORT_EXCERPT_LENGTH = 12
 
 
 def excerpt(text: str, limit: int = EXCERPT_LENGTH) -> str:
@@ -123,7 +125,8 @@ def _column_name(header: str, error: type[ValueError]) -> tuple[str, str | None]
     match = _HEADER.match(header)
     if match is None:
         raise error(
-            f"column header {excerpt(header)}: expected 'name' or 'name [unit]', e.g. 'speed [m/h]'"
+            f"column header {excerpt(header, SHORT_EXCERPT_LENGTH)}: expected 'name' or "
+            "'name [unit]', e.g. 'speed [m/h]'"
         )
     name = re.sub(r"[\s\-]+", "_", match["name"].strip().lower())
     unit = match["unit"]
@@ -220,7 +223,13 @@ def read_unit_table(
         units[name] = unit
     missing = [name for name in required if name not in positions]
     if missing:
-        found = excerpt(", ".join(cell.strip() for cell in header))
+        # A header with none of our columns may be any file a deck points at (a symlink
+        # to a secret): then say how many cells it has, never what they hold.
+        found = (
+            excerpt(", ".join(cell.strip() for cell in header))
+            if positions
+            else f"{len(header)} cell(s), none of them a column of a {what}"
+        )
         raise error(
             f"missing column {', '.join(map(repr, missing))}: a {what} needs {needs}, each "
             f"optionally with a unit as in 'speed [m/h]'; the header (line {header_line}) "

@@ -34,6 +34,7 @@ from ploughsim.soil.profile import (
     TabulatedProperty,
     as_property,
 )
+from ploughsim.unit_table import excerpt
 from ploughsim.units import registry
 
 #: Unit weight of sea water used for the hydrostatic pore pressure [N/m3] (1025 kg/m3 g).
@@ -164,7 +165,7 @@ def _unit_factor(unit: str, column: str, where: str) -> float:
         except Exception:  # pint raises several unrelated types for bad or mismatched units
             continue
     raise CPTError(
-        f"{column}: unit {unit!r} of {where} is not a unit of {_MEANING[column]} "
+        f"{column}: unit {excerpt(unit)} of {where} is not a unit of {_MEANING[column]} "
         f"(convertible to {target})"
     )
 
@@ -188,7 +189,9 @@ def read_cpt_csv(path: str | Path) -> CPTProfile:
     try:
         text = path.read_text(encoding="utf-8-sig")
     except OSError as error:
-        raise CPTError(f"cannot read CPT file {path}: {error}") from None
+        raise CPTError(f"cannot read CPT file {path}: {error.strerror}") from None
+    except UnicodeDecodeError:
+        raise CPTError(f"CPT file {path} is not UTF-8 text") from None
     lines = [line for line in text.splitlines() if line.strip() and not line.startswith("#")]
     rows = list(csv.reader(lines))
     if not rows:
@@ -202,7 +205,7 @@ def read_cpt_csv(path: str | Path) -> CPTProfile:
         unit = next((group for group in match.groups()[1:] if group), CSV_DEFAULT_UNITS[name])
         if name in columns:
             raise CPTError(f"{name}: column given twice in the header of {path.name}")
-        columns[name] = (position, _unit_factor(unit, name, f"column header {header!r}"))
+        columns[name] = (position, _unit_factor(unit, name, f"column header {excerpt(header)}"))
     for name in ("depth", "qc", "fs"):
         if name not in columns:
             raise CPTError(
@@ -222,7 +225,8 @@ def read_cpt_csv(path: str | Path) -> CPTProfile:
                 number = math.nan
             if not math.isfinite(number):
                 raise CPTError(
-                    f"{name}: data row {row_number} of {path.name} holds {cell!r}, not a number; "
+                    f"{name}: data row {row_number} of {path.name} holds {excerpt(cell)}, "
+                    "not a number; "
                     f"expected {_MEANING[name]} as a finite number"
                     + (" >= 0" if name in ("depth", "qc") else "")
                 )
@@ -306,7 +310,7 @@ def read_cpt_ags4(
     try:
         tables, _ = AGS4.AGS4_to_dataframe(str(path))
     except Exception as error:  # python_ags4 raises its own and OS errors
-        raise CPTError(f"cannot read AGS4 file {path.name}: {error}") from None
+        raise CPTError(f"cannot read AGS4 file {path.name}: {excerpt(str(error))}") from None
     if "SCPT" not in tables:
         raise CPTError(f"SCPT: {path.name} has no SCPT group (static cone penetration data)")
     raw = tables["SCPT"]

@@ -344,7 +344,9 @@ def _read_points(path: Path) -> np.ndarray:
     try:
         rows = [[float(line.split(delimiter)[index]) for index in columns] for line in lines]
     except (ValueError, IndexError) as error:
-        raise ValueError(f"{path.name}: cannot read the points ({error})") from None
+        # the reason, not the line: a deck may point at any file
+        reason = "a missing column" if isinstance(error, IndexError) else "a cell not a number"
+        raise ValueError(f"{path.name}: cannot read the points ({reason})") from None
     points = np.array(rows, dtype=float).reshape(-1, 3)
     if points.shape[0] < 3 or not np.all(np.isfinite(points)):
         raise ValueError(f"{path.name}: need at least 3 finite points")
