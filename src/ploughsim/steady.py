@@ -252,17 +252,17 @@ def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterat
     return unknowns, current
 
 
-def _check_line_geometry(model: PloughModel, start: np.ndarray, vessel: np.ndarray) -> None:
-    """Refuse a hanging line whose vessel end is below the bridle: no catenary joins them."""
-    if not isinstance(model.towline, CatenaryTowline):
-        return
+def _start_failure(model: PloughModel, start, vessel, error: ValueError) -> SteadyStateError:
+    """Why the laws cannot be evaluated at the start, naming the deck key where one is to
+    blame: a hanging line whose vessel end is below the bridle has no catenary."""
     bridle = configuration(model.geometry, start[:9]).body.point(model.geometry.tow_point)
-    if vessel[2] <= bridle[2]:
-        raise SteadyStateError(
+    if isinstance(model.towline, CatenaryTowline) and vessel[2] < bridle[2]:
+        return SteadyStateError(
             f"vessel.tow_point_height: a {model.scenario.deck.towline.kind} towline needs the "
-            f"vessel's tow point above the plough's bridle (z = {bridle[2]:.2f} m at the "
-            f"start); it is at z = {vessel[2]:.2f} m"
+            f"vessel's tow point at or above the plough's bridle (z = {bridle[2]:.2f} m at "
+            f"the start); it is at z = {vessel[2]:.2f} m"
         )
+    return SteadyStateError(f"the start cannot be evaluated: {error}")
 
 
 def steady_state(scenario: Scenario, model: PloughModel | None = None) -> SteadyState:
@@ -303,11 +303,10 @@ def steady_state(scenario: Scenario, model: PloughModel | None = None) -> Steady
         return np.append(forces, (loads.parts["share_depth"] - target) / target)
 
     start = _initial_guess(model, vessel)
-    _check_line_geometry(model, start, vessel)
     try:
         unknowns, remainder = _damped_newton(residual, start)
     except ValueError as error:  # a law that cannot be evaluated at the start itself
-        raise SteadyStateError(f"the start cannot be evaluated: {error}") from None
+        raise _start_failure(model, start, vessel, error) from None
     if not np.all(np.isfinite(remainder)) or np.max(np.abs(remainder)) > 1e-8:
         raise SteadyStateError(
             "steady towing equilibrium not found: largest scaled residual "
