@@ -19,6 +19,7 @@ time-domain run starts in the same equilibrium.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,6 +43,7 @@ from ploughsim.model.loads import (
     evaluate_loads,
 )
 from ploughsim.model.rotations import attitude_from_rotation, small_rotation_vector
+from ploughsim.model.towline import CatenaryTowline
 
 _STEP = 1e-6  # finite-difference step on the generalised coordinates [m or rad]
 
@@ -230,6 +232,9 @@ def _root_nearest_zero(function, limit: float = 1.2, samples: int = 241) -> floa
 
 #: Largest Newton step of the steady solve per unknown [m or rad].
 MAXIMUM_NEWTON_STEP = 10.0
+#: Wall-clock budget of the steady solve [s]: `check` and `run` must answer, not hang, on
+#: a deck whose laws make each residual slow (the iteration count is capped as well).
+STEADY_TIME_BUDGET = 30.0
 
 
 def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterations: int = 60):
@@ -243,9 +248,10 @@ def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterat
     """
     unknowns = start.copy()
     current = residual(unknowns)
+    deadline = time.monotonic() + STEADY_TIME_BUDGET
     for _ in range(iterations):
         norm = np.linalg.norm(current)
-        if norm < tolerance:
+        if norm < tolerance or time.monotonic() > deadline:
             break
         jacobian = np.empty((current.size, unknowns.size))
         for j in range(unknowns.size):
@@ -300,6 +306,19 @@ def _first_decrease(residual, unknowns: np.ndarray, direction: np.ndarray, norm:
     return None
 
 
+def _start_failure(model: PloughModel, start, vessel, error: ValueError) -> SteadyStateError:
+    """Why the laws cannot be evaluated at the start, naming the deck key where one is to
+    blame: a hanging line whose vessel end is below the bridle has no catenary."""
+    bridle = configuration(model.geometry, start[:9]).body.point(model.geometry.tow_point)
+    if isinstance(model.towline, CatenaryTowline) and vessel[2] < bridle[2]:
+        return SteadyStateError(
+            f"vessel.tow_point_height: a {model.scenario.deck.towline.kind} towline needs the "
+            f"vessel's tow point at or above the plough's bridle (z = {bridle[2]:.2f} m at "
+            f"the start); it is at z = {vessel[2]:.2f} m"
+        )
+    return SteadyStateError(f"the start cannot be evaluated: {error}")
+
+
 def steady_state(scenario: Scenario, model: PloughModel | None = None) -> SteadyState:
     """Solve steady towing at the vessel speed for the scenario's target depth.
 
@@ -346,7 +365,10 @@ def steady_state(scenario: Scenario, model: PloughModel | None = None) -> Steady
         forces = generalised_forces(loads, linear, angular) / scale[free]
         return np.append(forces, (loads.parts["share_depth"] - target) / target)
 
-    unknowns, remainder = _damped_newton(residual, np.append(start[free], start[-1]))
+    try:
+        unknowns, remainder = _damped_newton(residual, np.append(start[free], start[-1]))
+    except ValueError as error:  # a law that cannot be evaluated at the start itself
+        raise _start_failure(model, start, vessel, error) from None
     if not np.all(np.isfinite(remainder)) or np.max(np.abs(remainder)) > 1e-8:
         raise SteadyStateError(
             "steady towing equilibrium not found: largest scaled residual "

@@ -35,6 +35,7 @@ from ploughsim.soil.profile import (
     TabulatedProperty,
     as_property,
 )
+from ploughsim.unit_table import excerpt
 from ploughsim.units import registry
 
 #: Unit weight of sea water used for the hydrostatic pore pressure [N/m3] (1025 kg/m3 g).
@@ -43,6 +44,12 @@ SEA_WATER_UNIT_WEIGHT = 1025.0 * 9.80665
 #: Smallest vertical effective stress used in the stress-normalised correlations [Pa]:
 #: they are singular at the seabed and uncalibrated in the top decimetres.
 MINIMUM_EFFECTIVE_STRESS = 1e3
+
+#: Largest reading accepted in each column [SI]: qc 200 MPa (above the hardest cemented
+#: sands a cone meets), fs and u2 100 MPa (generous: a few MPa is already high), depth
+#: 200 m; beyond these a reading is a unit or data error, and the correlations would give
+#: strengths the share laws cannot balance.
+MAXIMUM_READING: dict[str, float] = {"depth": 200.0, "qc": 200e6, "fs": 100e6, "u2": 100e6}
 
 #: Units assumed for CSV columns whose header carries none.
 CSV_DEFAULT_UNITS: dict[str, str] = {"depth": "m", "qc": "MPa", "fs": "kPa", "u2": "kPa"}
@@ -163,7 +170,7 @@ def _unit_factor(unit: str, column: str, where: str) -> float:
         except Exception:  # pint raises several unrelated types for bad or mismatched units
             continue
     raise CPTError(
-        f"{column}: unit {unit!r} of {where} is not a unit of {_MEANING[column]} "
+        f"{column}: unit {excerpt(unit)} of {where} is not a unit of {_MEANING[column]} "
         f"(convertible to {target})"
     )
 
@@ -187,7 +194,9 @@ def read_cpt_csv(path: str | Path) -> CPTProfile:
     try:
         text = path.read_text(encoding="utf-8-sig")
     except OSError as error:
-        raise CPTError(f"cannot read CPT file {path}: {error}") from None
+        raise CPTError(f"cannot read CPT file {path}: {error.strerror}") from None
+    except UnicodeDecodeError:
+        raise CPTError(f"CPT file {path} is not UTF-8 text") from None
     lines = [line for line in text.splitlines() if line.strip() and not line.startswith("#")]
     rows = list(csv.reader(lines))
     if not rows:
@@ -201,7 +210,7 @@ def read_cpt_csv(path: str | Path) -> CPTProfile:
         unit = next((group for group in match.groups()[1:] if group), CSV_DEFAULT_UNITS[name])
         if name in columns:
             raise CPTError(f"{name}: column given twice in the header of {path.name}")
-        columns[name] = (position, _unit_factor(unit, name, f"column header {header!r}"))
+        columns[name] = (position, _unit_factor(unit, name, f"column header {excerpt(header)}"))
     for name in ("depth", "qc", "fs"):
         if name not in columns:
             raise CPTError(
@@ -221,7 +230,8 @@ def read_cpt_csv(path: str | Path) -> CPTProfile:
                 number = math.nan
             if not math.isfinite(number):
                 raise CPTError(
-                    f"{name}: data row {row_number} of {path.name} holds {cell!r}, not a number; "
+                    f"{name}: data row {row_number} of {path.name} holds {excerpt(cell)}, "
+                    "not a number; "
                     f"expected {_MEANING[name]} as a finite number"
                     + (" >= 0" if name in ("depth", "qc") else "")
                 )
@@ -259,6 +269,17 @@ def _check_readings(data: Mapping[str, list[float] | np.ndarray], label) -> None
             f"qc: {label('qc')} must be >= 0 (cone resistance), got {qc[row - 1] / 1e6:g} MPa "
             f"at row {row}"
         )
+    for name, largest in MAXIMUM_READING.items():
+        values = np.abs(np.asarray(data.get(name, []), float))
+        with np.errstate(invalid="ignore"):  # u2 may hold nan (not measured)
+            above = np.flatnonzero(values > largest)
+        if above.size:
+            row = int(above[0]) + 1
+            scale, unit = (1.0, "m") if name == "depth" else (1e6, "MPa")
+            raise CPTError(
+                f"{name}: {label(name)} must be at most {largest / scale:g} {unit} "
+                f"({_MEANING[name]}), got {values[row - 1] / scale:g} {unit} at row {row}"
+            )
 
 
 def read_cpt_ags4(
@@ -294,7 +315,7 @@ def read_cpt_ags4(
     try:
         tables, _ = AGS4.AGS4_to_dataframe(str(path))
     except Exception as error:  # python_ags4 raises its own and OS errors
-        raise CPTError(f"cannot read AGS4 file {path.name}: {error}") from None
+        raise CPTError(f"cannot read AGS4 file {path.name}: {excerpt(str(error))}") from None
     if "SCPT" not in tables:
         raise CPTError(f"SCPT: {path.name} has no SCPT group (static cone penetration data)")
     raw = tables["SCPT"]
