@@ -1,8 +1,10 @@
 """Command-line interface: ``ploughsim run | check | geometry | calibrate | study | ...``.
 
-Exit codes: 0 success; 2 the deck was refused (nothing written), or for ``report`` the
-file is missing, unreadable or not ploughsim results; 3 the run diverged (results up to
-the failure written); 1 any other failure.
+Exit codes: 0 success; 2 the deck was refused (nothing written), the results folder is
+unusable (checked before the run), or for ``report`` the file is missing, unreadable or
+not ploughsim results; 3 the run diverged (results up to the failure written); 4 the
+results could not be written (full disk, read-only); 130 / 143 the run was stopped by
+SIGINT (Ctrl-C) / SIGTERM (results up to then written); 1 any other failure.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from pathlib import Path
 
 EXIT_DECK_ERROR = 2
 EXIT_DIVERGED = 3
+EXIT_OUTPUT_ERROR = 4
 
 
 def _summary_table(summary: dict) -> str:
@@ -23,6 +26,10 @@ def _summary_table(summary: dict) -> str:
         f"{summary['title']}",
         f"termination: {summary['termination']}   simulated {summary['simulated_time_s']:.1f} s, "
         f"{summary['distance_m']:.2f} m",
+    ]
+    if summary["steady_window_start_s"] is None:  # stopped before its first step
+        return "\n".join([*lines, "no steps recorded"])
+    lines += [
         f"steady window from t = {summary['steady_window_start_s']:.1f} s:",
         f"  {'channel':<26}{'mean':>12}{'min':>12}{'max':>12}  unit",
     ]
@@ -53,8 +60,8 @@ def _summary_table(summary: dict) -> str:
 
 def _run(arguments) -> int:
     from ploughsim.deck.loader import DeckError, load_scenario
-    from ploughsim.simulation import simulate
-    from ploughsim.steady import SteadyStateError
+    from ploughsim.interruption import stop_on_signals
+    from ploughsim.output.folder import OutputFolderError, prepare_output_folder
 
     try:
         scenario = load_scenario(arguments.deck)
@@ -65,22 +72,66 @@ def _run(arguments) -> int:
         print(error, file=sys.stderr)
         return EXIT_DECK_ERROR
     out = Path(arguments.out) if arguments.out else scenario.output_directory()
+    try:  # before the run, which may take hours: not after it
+        created = prepare_output_folder(out)
+    except OutputFolderError as error:
+        print(f"cannot write results: {error}", file=sys.stderr)
+        return EXIT_DECK_ERROR
+    with stop_on_signals() as stop:
+        code = _run_and_write(arguments, scenario, out, created, stop)
+    if code == 0 and stop.requested:
+        return stop.exit_code
+    return code
+
+
+def _run_and_write(arguments, scenario, out: Path, created: bool, stop) -> int:
+    """Run the scenario streaming into ``out`` and write its result set there."""
+    from ploughsim.deck.loader import DeckError
+    from ploughsim.output.folder import remove_if_empty
+    from ploughsim.output.writers import STREAM_FILENAME, foreign_files
+    from ploughsim.simulation import simulate
+    from ploughsim.steady import SteadyStateError
+
+    streamed = out / STREAM_FILENAME
     try:
-        results = simulate(scenario, progress=not arguments.quiet)
-    except SteadyStateError as error:  # nothing to start from: the deck asks the impossible
-        print(f"no steady towing state to start the run from: {error}", file=sys.stderr)
+        results = simulate(scenario, progress=not arguments.quiet, stream_to=streamed, stop=stop)
+    except (SteadyStateError, DeckError) as error:  # the deck asks the impossible
+        if created:
+            remove_if_empty(out)
+        prefix = "no steady towing state to start the run from: "
+        print(f"{prefix if isinstance(error, SteadyStateError) else ''}{error}", file=sys.stderr)
         return EXIT_DECK_ERROR
-    except DeckError as error:  # refused on building the run (vessel route, motion file)
-        print(error, file=sys.stderr)
-        return EXIT_DECK_ERROR
-    files = results.write(out, plots=scenario.deck.output.plots)
+    except OSError as error:  # a chunk could not be written: what is on disk may be torn
+        streamed.unlink(missing_ok=True)
+        if created:
+            remove_if_empty(out)
+        print(f"cannot write results to {out}/ during the run: {error}", file=sys.stderr)
+        return EXIT_OUTPUT_ERROR
+    documents = {}
     if arguments.report:
-        from ploughsim.output.atomic import write_text_atomically
         from ploughsim.report import REPORT_FILENAME, build_report
 
-        files["report"] = write_text_atomically(out / REPORT_FILENAME, build_report(results.data))
+        documents[REPORT_FILENAME] = build_report(results.data)
+    output = scenario.deck.output
+    try:
+        files = results.write(
+            out, plots=output.plots, documents=documents, timeseries_csv=output.timeseries_csv
+        )
+    except OSError as error:
+        print(
+            f"cannot write results to {out}/: {error}; older results there are kept, this "
+            f"run's are in {streamed}",
+            file=sys.stderr,
+        )
+        return EXIT_OUTPUT_ERROR
     print(_summary_table(results.summary()))
     print(f"results written to {out}/ ({', '.join(sorted(p.name for p in files.values()))})")
+    others = foreign_files(out)
+    if others:
+        print(f"left as they were in {out}/ (not written by ploughsim): {', '.join(others)}")
+    if stop.requested:
+        print(f"run stopped by signal {stop.signal_number}: {results.termination}", file=sys.stderr)
+        return stop.exit_code
     if not results.completed:
         print(f"run stopped: {results.termination}", file=sys.stderr)
         return EXIT_DIVERGED

@@ -98,47 +98,63 @@ VARIABLES: dict[str, tuple[str, str, tuple[str, ...]]] = {
 }
 
 
-def build_dataset(scenario, rows, trench, events, termination, settings) -> xr.Dataset:
-    """Assemble the recorded rows into the results Dataset."""
-    deck = scenario.deck
-    every = deck.solver.record_every
-    kept = rows[::every] if rows else []
-    if rows and kept[-1] is not rows[-1]:
-        kept.append(rows[-1])
-    time = np.array([row["time"] for row in kept])
-    data_vars = {}
+#: Sizes of the fixed dimensions of the time-series variables.
+DIMENSION_SIZES = {"component": 3, "skid": 2, "steering_cylinder": 2}
+#: Channels whose sum is the mechanical energy of the energy audit.
+MECHANICAL_ENERGY = ("energy_potential", "energy_kinetic", "energy_elastic")
+#: Energy the plough loses, in the energy audit.
+DISSIPATION = (
+    "energy_soil_dissipation",
+    "energy_friction_dissipation",
+    "energy_damping_dissipation",
+)
+
+
+def mechanical_energy(row: dict) -> float:
+    """Potential plus kinetic plus elastic energy of one recorded row [J]."""
+    return sum(row[name] for name in MECHANICAL_ENERGY)
+
+
+def time_variables(rows: list[dict], reference_mechanical: float) -> dict[str, tuple]:
+    """The time-series variables of consecutive recorded rows, as (dims, values, attrs).
+
+    Parameters
+    ----------
+    rows
+        Recorded rows, in time order.
+    reference_mechanical
+        Mechanical energy of the run's first recorded row [J]: the energy balance error
+        of every row is taken against it, so chunks of one run share it.
+
+    Returns
+    -------
+    dict[str, tuple]
+        ``time`` and ``distance`` first, then every variable of `VARIABLES`, the energy
+        balance error and, when the rows carry them, the share force terms and the dynamic
+        towline's node positions.
+    """
+    count = len(rows)
+    variables = {
+        "time": (("time",), np.array([row["time"] for row in rows], float), TIME_ATTRIBUTES),
+        "distance": (
+            ("time",),
+            np.array([row["distance"] for row in rows], float),
+            DISTANCE_ATTRIBUTES,
+        ),
+    }
     for name, (units, long_name, dims) in VARIABLES.items():
-        values = np.array([np.asarray(row[name], float) for row in kept]).reshape(
-            (len(kept), *[{"component": 3, "skid": 2, "steering_cylinder": 2}[d] for d in dims])
+        values = np.array([np.asarray(row[name], float) for row in rows]).reshape(
+            (count, *[DIMENSION_SIZES[d] for d in dims])
         )
-        data_vars[name] = (("time", *dims), values, {"units": units, "long_name": long_name})
-    mechanical = (
-        np.array(
-            [
-                row["energy_potential"] + row["energy_kinetic"] + row["energy_elastic"]
-                for row in kept
-            ]
+        variables[name] = (("time", *dims), values, {"units": units, "long_name": long_name})
+    mechanical = np.array([mechanical_energy(row) for row in rows])
+    work = variables["energy_towline_work"][1] + variables["energy_actuator_work"][1]
+    dissipated = sum(variables[name][1] for name in DISSIPATION)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        error = np.where(
+            work > 0, (work - dissipated - (mechanical - reference_mechanical)) / work, 0.0
         )
-        if kept
-        else np.array([])
-    )
-    if kept:
-        work = data_vars["energy_towline_work"][1] + data_vars["energy_actuator_work"][1]
-        dissipated = sum(
-            data_vars[k][1]
-            for k in (
-                "energy_soil_dissipation",
-                "energy_friction_dissipation",
-                "energy_damping_dissipation",
-            )
-        )
-        with np.errstate(divide="ignore", invalid="ignore"):
-            error = np.where(
-                work > 0, (work - dissipated - (mechanical - mechanical[0])) / work, 0.0
-            )
-    else:
-        error = np.array([])
-    data_vars["energy_balance_error"] = (
+    variables["energy_balance_error"] = (
         ("time",),
         error,
         {
@@ -146,51 +162,75 @@ def build_dataset(scenario, rows, trench, events, termination, settings) -> xr.D
             "long_name": "towline work less dissipation less change of energy, over work",
         },
     )
-    term_names = list(kept[0]["share_force_terms"]) if kept else []
+    term_names = share_term_names(rows[0]) if rows else []
     if term_names:  # the wedge model reports its terms; the calibrated lumps have none
-        data_vars["share_force_terms"] = (
+        variables["share_force_terms"] = (
             ("time", "share_term"),
-            np.array([[row["share_force_terms"][n] for n in term_names] for row in kept]),
+            np.array([[row["share_force_terms"][n] for n in term_names] for row in rows]),
             {"units": "N", "long_name": "backward horizontal part of each share force term"},
         )
-    if kept and kept[0]["towline_nodes"] is not None:  # the dynamic line's shape
-        data_vars["towline_node_position"] = (
+    if rows and rows[0]["towline_nodes"] is not None:  # the dynamic line's shape
+        variables["towline_node_position"] = (
             ("time", "towline_node", "component"),
-            np.array([row["towline_nodes"] for row in kept]),
+            np.array([row["towline_nodes"] for row in rows]),
             {"units": "m", "long_name": "towline node positions, node 0 at the bridle"},
         )
-    floor = trench.floor
-    stations = trench.distance
-    data_vars["trench_floor_elevation"] = (
-        ("trench_station",),
-        floor,
-        {"units": "m", "long_name": "elevation of the cut trench floor"},
-    )
-    seabed = scenario_seabed_heights(scenario, stations)
-    data_vars["trench_depth"] = (
-        ("trench_station",),
-        seabed - floor,
-        {"units": "m", "long_name": "depth of the cut trench below the seabed"},
-    )
-    start = stations[0] if stations.size else 0.0
-    coords = {
-        "time": ("time", time, {"units": "s", "long_name": "simulated time"}),
-        "distance": (
-            "time",
-            np.array([row["distance"] for row in kept]),
-            {"units": "m", "long_name": "distance travelled by the share tip along x"},
+    return variables
+
+
+def share_term_names(row: dict) -> list[str]:
+    """Names of the share force terms in a recorded row (none for the calibrated lumps)."""
+    return list(row["share_force_terms"])
+
+
+TIME_ATTRIBUTES = {"units": "s", "long_name": "simulated time"}
+DISTANCE_ATTRIBUTES = {"units": "m", "long_name": "distance travelled by the share tip along x"}
+TRENCH_DISTANCE_ATTRIBUTES = {"units": "m", "long_name": "distance along the trench from the start"}
+
+
+def trench_variables(stations: np.ndarray, floor: np.ndarray, seabed: np.ndarray, start: float):
+    """The cut trench's variables at some of its stations, as (dims, values, attrs).
+
+    Parameters
+    ----------
+    stations, floor, seabed
+        World x, floor elevation and seabed elevation at the stations [m].
+    start
+        World x of the trench's first station [m].
+    """
+    return {
+        "trench_distance": (("trench_station",), stations - start, TRENCH_DISTANCE_ATTRIBUTES),
+        "trench_floor_elevation": (
+            ("trench_station",),
+            floor,
+            {"units": "m", "long_name": "elevation of the cut trench floor"},
         ),
+        "trench_depth": (
+            ("trench_station",),
+            seabed - floor,
+            {"units": "m", "long_name": "depth of the cut trench below the seabed"},
+        ),
+    }
+
+
+#: Variables of the Dataset that are coordinates, not data.
+COORDINATE_VARIABLES = ("time", "distance", "trench_distance")
+
+
+def label_coordinates(term_names: list[str]) -> dict[str, list[str]]:
+    """The labelled dimensions: sides, components and (wedge model) share terms."""
+    return {
         "skid": SIDES,
         "steering_cylinder": SIDES,
         "component": COMPONENTS,
         **({"share_term": term_names} if term_names else {}),
-        "trench_distance": (
-            "trench_station",
-            stations - start,
-            {"units": "m", "long_name": "distance along the trench from the start"},
-        ),
     }
-    attrs = {
+
+
+def dataset_attributes(scenario, events, termination, settings) -> dict:
+    """The Dataset attributes: provenance, events and how the run ended."""
+    deck = scenario.deck
+    return {
         "title": deck.title or "ploughsim run",
         "ploughsim_version": __version__,
         "engine": json.loads(settings.as_json())["engine"],
@@ -203,6 +243,16 @@ def build_dataset(scenario, rows, trench, events, termination, settings) -> xr.D
         "termination": termination,
         "references": "Cathie & Wintgens 2001 (OTC 13143); shared/reference/towforce-notes.md",
         "Conventions": "CF-1.8",
+    }
+
+
+def assemble_dataset(variables: dict[str, tuple], term_names: list[str], attrs: dict):
+    """The results Dataset from its variables (`time_variables`, `trench_variables`)."""
+    coords = {
+        name: variables[name] for name in COORDINATE_VARIABLES if name in variables
+    } | label_coordinates(term_names)
+    data_vars = {
+        name: value for name, value in variables.items() if name not in COORDINATE_VARIABLES
     }
     return xr.Dataset(data_vars, coords, attrs)
 
@@ -247,11 +297,14 @@ class Results:
         All recorded channels (see module docstring).
     steady : ploughsim.steady.SteadyState or None
         The steady towing solution the run started from.
+    source : pathlib.Path or None
+        The NetCDF file ``data`` is read from (a streamed run), or None when in memory.
     """
 
-    def __init__(self, data: xr.Dataset, steady=None):
+    def __init__(self, data: xr.Dataset, steady=None, source: Path | None = None):
         self.data = data
         self.steady = steady
+        self.source = source
 
     @property
     def termination(self) -> str:
@@ -321,8 +374,32 @@ class Results:
 
         return write_netcdf(self.data, Path(path))
 
-    def write(self, directory: str | Path, plots: bool = True) -> dict[str, Path]:
-        """Write results.nc, summary.json, timeseries.csv and the plots, atomically."""
+    def write(
+        self,
+        directory: str | Path,
+        plots: bool = True,
+        documents: dict[str, str] | None = None,
+        timeseries_csv: bool = True,
+    ) -> dict[str, Path]:
+        """Write results.nc, summary.json, timeseries.csv, the plots and ``documents``
+        as one set (see :func:`ploughsim.output.writers.write_results`).
+
+        A streamed run's file becomes the folder's results.nc (moved or copied, not
+        written again), and `data` is read from there afterwards.
+        """
         from ploughsim.output.writers import write_results
 
-        return write_results(self.data, Path(directory), self.summary(), make_plots=plots)
+        files = write_results(
+            self.data,
+            Path(directory),
+            self.summary(),
+            make_plots=plots,
+            netcdf_file=self.source,
+            documents=documents,
+            timeseries_csv=timeseries_csv,
+        )
+        if self.source is not None:
+            self.data.close()
+            self.source = files["netcdf"]
+            self.data = xr.open_dataset(self.source, engine="netcdf4")
+        return files

@@ -18,6 +18,7 @@ from tqdm.auto import tqdm
 from ploughsim.closed_loop import ClosedLoop
 from ploughsim.deck.loader import Scenario
 from ploughsim.engine.exudyn_adapter import EngineSettings, EngineState, ExudynPlough
+from ploughsim.interruption import StopRequest
 from ploughsim.model.assembly import PloughModel
 from ploughsim.model.coupled_towline import CoupledDynamicTowline, run_seafloor
 from ploughsim.model.loads import evaluate_loads
@@ -28,7 +29,8 @@ from ploughsim.model.towline import CatenaryTowline, ElasticTowline, tabulate_ca
 from ploughsim.model.towline_outputs import towline_outputs
 from ploughsim.model.trench import TrenchProfile
 from ploughsim.model.winch import Winch
-from ploughsim.results import Results, build_dataset
+from ploughsim.output.stream import RunStream
+from ploughsim.results import Results
 from ploughsim.steady import SteadyState, steady_state
 from ploughsim.vessel import VesselTowPoint, bollard_limited_start
 
@@ -39,10 +41,25 @@ OVERTURN_ANGLE = math.radians(45.0)
 EPISODE_GAP = 30.0
 #: Speed, as a multiple of the tow speed, beyond which motion is taken as runaway [-].
 RUNAWAY_SPEED_FACTOR = 10.0
+#: ``termination`` of a run stopped by a signal (Ctrl-C, SIGTERM) or a stop request.
+INTERRUPTED = "interrupted"
+
+
+def record_interval(deck) -> int:
+    """Steps between two kept rows: ``output.record_period`` over the time step, or
+    ``solver.record_every`` (the older setting) when that is coarser; at least 1."""
+    period_steps = round(deck.output.record_period / deck.solver.time_step)
+    return max(1, deck.solver.record_every, period_steps)
 
 
 class Recorder:
-    """Collects one row of outputs per step and integrates the energy audit."""
+    """Builds one row of outputs per step, keeps one every record interval, and
+    integrates the energy audit.
+
+    Kept rows go to ``stream`` (:class:`ploughsim.output.stream.RunStream`), which
+    stores them in chunks, so memory does not grow with the run. ``stop``, when given, is
+    polled before every step: once it is set the run ends cleanly as interrupted.
+    """
 
     def __init__(
         self,
@@ -52,11 +69,15 @@ class Recorder:
         progress,
         closed_loop: ClosedLoop,
         vessel: VesselTowPoint,
-        winch: Winch | None = None,
+        winch: Winch | None,
+        stream: RunStream,
+        stop: StopRequest | None = None,
     ):
         self.model, self.engine, self.trench, self.progress = model, engine, trench, progress
         self.closed_loop, self.vessel, self.winch = closed_loop, vessel, winch
-        self.record_every = model.scenario.deck.solver.record_every
+        self.record_every = record_interval(model.scenario.deck)
+        self.stream = stream
+        self.stop = stop
         # A straight elastic line's strain energy is in the audit, so the work put in is
         # the vessel's and the winch's on the line; for a catenary or dynamic line, whose
         # energy is not, it is the line's work on the plough.
@@ -65,8 +86,12 @@ class Recorder:
         # time of the last step spent rendering, or at the bollard pull [s]
         self._rendering = self._pull_limited = -math.inf
         self.final = False
-        self.rows: list[dict] = []
-        self.events: list[dict] = []
+        self.steps = 0  # rows built, kept or not
+        self._keep = True
+        #: OSError of storing a chunk (full disk...): raised by `simulate` after the run
+        self.output_error: OSError | None = None
+        self._last_time: float | None = None
+        self.events: list[dict] = self.stream.events
         self.termination = "completed"
         self._start_x: float | None = None
         self._last_powers: tuple[float, float, float, float] | None = None
@@ -74,6 +99,11 @@ class Recorder:
         self._ridden_out = False
 
     def __call__(self, state: EngineState) -> bool:
+        if self.output_error is not None:  # the results cannot be stored: stop here
+            return False
+        if self.stop is not None and self.stop.requested and not self.final:
+            self.termination = INTERRUPTED
+            return False
         model, engine = self.model, self.engine
         config = state.configuration
         tip = config.body.position
@@ -115,7 +145,7 @@ class Recorder:
             towline_power = float(-force_on_vessel @ vessel_velocity) - (
                 parts["tow_force_vessel"] * payout_rate
             )
-        keep = len(self.rows) % self.record_every == 0 or self.final
+        keep = self._keep = self.steps % self.record_every == 0 or self.final
         line = towline_outputs(
             model.towline, parts["bridle_position"], vessel_position, force_on_vessel, keep
         )
@@ -133,9 +163,9 @@ class Recorder:
             damping_power,
         )
         if self._last_powers is not None:
-            step = state.time - self.rows[-1]["time"]
+            step = state.time - self._last_time
             self._works += 0.5 * step * (np.array(powers) + np.array(self._last_powers))
-        self._last_powers = powers
+        self._last_powers, self._last_time = powers, state.time
         potential = kinetic = 0.0
         geometry = model.geometry
         for pose, motion, data in zip(
@@ -156,7 +186,7 @@ class Recorder:
         tow = np.asarray(parts["tow_force_vector"])
         friction = float(sum(parts["skid_friction_force"]) + parts["heel_friction_force"])
         depth = float(parts["share_depth"])
-        self.rows.append(
+        self._store(
             {
                 "time": state.time,
                 "distance": distance,
@@ -230,7 +260,7 @@ class Recorder:
                 parts["bridle_position"],
                 parts["bridle_velocity"],
             )
-        if self.progress is not None and len(self.rows) % 50 == 0:
+        if self.progress is not None and self.steps % 50 == 0:
             self.progress.update(50)
 
         if depth <= 0.0 and not self._ridden_out:
@@ -255,6 +285,15 @@ class Recorder:
             )
             return False
         return True
+
+    def _store(self, row: dict) -> None:
+        """Hand the step's row to the stream if this step is kept; count it either way."""
+        if self._keep and self.output_error is None:
+            try:
+                self.stream.append(row)
+            except OSError as error:  # raised here, Exudyn would bury it in its own text
+                self.output_error = error
+        self.steps += 1
 
     def _towline_length(self) -> float:
         towline = self.model.towline
@@ -343,11 +382,34 @@ def _time_domain_model(
     return dataclasses.replace(model, towline=family)
 
 
-def simulate(scenario: Scenario, progress: bool = False) -> Results:
+def simulate(
+    scenario: Scenario,
+    progress: bool = False,
+    stream_to=None,
+    stop: StopRequest | None = None,
+) -> Results:
     """Run the scenario in the time domain and return its results.
 
     A run that diverges stops with ``termination`` set to the reason and keeps what it
     computed up to then; ride-out is reported as an event, not an error.
+
+    Parameters
+    ----------
+    scenario
+        The validated scenario.
+    progress
+        Whether to show a progress bar.
+    stream_to
+        NetCDF file to stream the results to while running (created or overwritten; the
+        returned Dataset is read lazily from it), or None to keep them in memory.
+    stop
+        Polled before every step; once it is set the run stops with ``termination``
+        ``"interrupted"`` and keeps what it computed.
+
+    Raises
+    ------
+    OSError
+        If a chunk of results could not be written to ``stream_to`` (the run stops).
     """
     deck = scenario.deck
     model = PloughModel.from_scenario(scenario)
@@ -395,8 +457,17 @@ def simulate(scenario: Scenario, progress: bool = False) -> Results:
     closed_loop = ClosedLoop(model.scenario, run_model, steady, engine)
     steps = int(round(settings.duration / settings.time_step))
     bar = tqdm(total=steps, unit="step", desc="simulating", disable=not progress, leave=False)
+    stream = RunStream(scenario, settings, trench, stream_to)
     recorder = Recorder(
-        run_model, engine, trench, bar, closed_loop, vessel, Winch.from_deck(deck.towline)
+        run_model,
+        engine,
+        trench,
+        bar,
+        closed_loop,
+        vessel,
+        Winch.from_deck(deck.towline),
+        stream,
+        stop,
     )
     recorder.events.extend(start_events)
     for message in slope_warnings(model, float(steady.coordinates[0])):
@@ -409,7 +480,9 @@ def simulate(scenario: Scenario, progress: bool = False) -> Results:
         )
     try:
         failure = engine.run(recorder)
-        if failure is not None:
+        if recorder.output_error is not None:
+            raise recorder.output_error
+        if failure is not None and recorder.termination != INTERRUPTED:
             recorder.termination = f"diverged: {failure}"
         elif recorder.termination == "completed":
             recorder.final = True  # the last state: record it, advance nothing
@@ -418,7 +491,4 @@ def simulate(scenario: Scenario, progress: bool = False) -> Results:
         bar.close()
         if isinstance(run_model.towline, CoupledDynamicTowline):
             run_model.towline.close()
-    dataset = build_dataset(
-        scenario, recorder.rows, trench, recorder.events, recorder.termination, settings
-    )
-    return Results(dataset, steady)
+    return Results(stream.finish(recorder.termination), steady, stream.path)

@@ -532,10 +532,18 @@ class Solver(Section):
 
 
 class Output(Section):
-    """What to write."""
+    """What to write, and how often a step is kept."""
 
     directory: str = Field(default="out", description="results folder, relative to the deck")
     plots: bool = True
+    record_period: quantity("time", ge=0.0, le=3600.0) = Field(  # type: ignore[valid-type]
+        default=0.1,
+        description="time between two recorded rows; 0 keeps every step (solver.record_every,"
+        " when coarser, wins) [s]",
+    )
+    timeseries_csv: bool = Field(
+        default=True, description="also write timeseries.csv (results.nc holds the same)"
+    )
 
 
 class Deck(Section):

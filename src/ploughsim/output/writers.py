@@ -1,7 +1,7 @@
 """Write a simulation results Dataset to disk: NetCDF, JSON summary, CSV time series, plots.
 
-`write_results` is the entry point. It stages every file in a temporary sibling directory of
-the output directory and moves them into place only once all of them are complete, so a
+`write_results` is the entry point. It stages every file in a hidden folder inside the
+output directory and moves them into place only once all of them are complete, so a
 failure part-way never leaves a half-written set of results behind. The other public
 functions write a single file each, non-atomically, and are the building blocks.
 """
@@ -25,10 +25,20 @@ import numpy as np
 import xarray as xr
 
 from ploughsim.output import plots
+from ploughsim.output.folder import remove_if_empty
 
 NETCDF_FILENAME = "results.nc"
 SUMMARY_FILENAME = "summary.json"
 TIMESERIES_FILENAME = "timeseries.csv"
+#: The report of ``ploughsim run --report`` (:data:`ploughsim.report.REPORT_FILENAME`).
+REPORT_FILENAME = "report.html"
+#: The file a run streams its results to while it runs; renamed to results.nc at its end,
+#: so one left in a folder is a run that was killed (read it with plain xarray).
+STREAM_FILENAME = "results.incomplete.nc"
+#: Rows of timeseries.csv converted to text at a time.
+CSV_ROWS = 10_000
+#: Start of the name of the hidden folder in which a result set is staged.
+STAGING_PREFIX = ".partial-"
 
 # Provenance attributes that hold JSON text; summary.json embeds them as parsed JSON values
 # so that readers do not have to decode JSON nested inside JSON strings.
@@ -295,13 +305,36 @@ def write_timeseries_csv(dataset: xr.Dataset, path: str | os.PathLike[str]) -> P
         The written file.
     """
     path = Path(path)
-    columns = timeseries_columns(dataset)
-    texts = [_column_text(np.asarray(values)) for values in columns.values()]
     with path.open("w", newline="", encoding="utf-8") as stream:
         writer = csv.writer(stream)
-        writer.writerow(columns)
-        writer.writerows(zip(*texts, strict=True))
+        # In slices of time: the text of a long run's every row at once would not fit.
+        for start in range(0, max(dataset.sizes.get("time", 0), 1), CSV_ROWS):
+            columns = timeseries_columns(dataset.isel(time=slice(start, start + CSV_ROWS)))
+            if start == 0:
+                writer.writerow(columns)
+            texts = [_column_text(np.asarray(values)) for values in columns.values()]
+            writer.writerows(zip(*texts, strict=True))
     return path
+
+
+def result_filenames() -> set[str]:
+    """Names of every file a run may write into its result folder (see `write_results`)."""
+    figures = {f"{stem}.png" for stem in plots.FIGURES}
+    fixed = {NETCDF_FILENAME, SUMMARY_FILENAME, TIMESERIES_FILENAME, REPORT_FILENAME}
+    return fixed | {STREAM_FILENAME} | figures
+
+
+def foreign_files(out_dir: str | os.PathLike[str]) -> list[str]:
+    """Entries of a result folder that no run writes (left alone by `write_results`)."""
+    out_dir = Path(out_dir)
+    if not out_dir.is_dir():
+        return []
+    known = result_filenames()
+    return sorted(
+        entry.name
+        for entry in out_dir.iterdir()
+        if entry.name not in known and not entry.name.startswith(STAGING_PREFIX)
+    )
 
 
 def write_results(
@@ -309,17 +342,25 @@ def write_results(
     out_dir: str | os.PathLike[str],
     summary: Mapping[str, Any],
     make_plots: bool = True,
+    *,
+    netcdf_file: str | os.PathLike[str] | None = None,
+    documents: Mapping[str, str] | None = None,
+    timeseries_csv: bool = True,
 ) -> dict[str, Path]:
-    """Write all result files of a run into a directory, atomically.
+    """Write all result files of a run into a directory, replacing an older run's as a set.
 
-    Files are results.nc (`write_netcdf`), summary.json (`write_summary`), timeseries.csv
-    (`write_timeseries_csv`) and, with ``make_plots``, the PNG figures of
-    `ploughsim.output.plots.save_all`. They are staged in a hidden sibling directory of
-    ``out_dir``. If ``out_dir`` does not exist, the staging directory is renamed to it in one
-    step; otherwise each staged file replaces its namesake by an atomic rename and other
-    files in ``out_dir`` are left alone (stale PNGs of an earlier run are not removed when
-    ``make_plots`` is false). On any failure before that, ``out_dir`` is untouched and the
-    staging directory is deleted.
+    Files are results.nc (`write_netcdf`, or ``netcdf_file`` moved into place),
+    summary.json (`write_summary`), timeseries.csv (`write_timeseries_csv`, with
+    ``timeseries_csv``), the PNG figures of `ploughsim.output.plots.save_all` (with
+    ``make_plots``) and any ``documents`` (such as report.html). They are staged in a
+    hidden folder inside ``out_dir``, so every final move is a rename within one file
+    system (``out_dir`` may be a mount point of its own). Only when all are staged is the
+    folder changed: the old summary.json goes first, then every other file of
+    `result_filenames` that this run does not write (a result folder holds one run: no
+    stale report or plots of an earlier run stay beside the new results), then the new
+    files move in, summary.json last, so a summary marks a complete set. Files of other
+    names (`foreign_files`) are never touched. On any failure before that the folder is
+    untouched, the staging folder is deleted and a folder created for the call is removed.
 
     Parameters
     ----------
@@ -331,59 +372,87 @@ def write_results(
         Run summary written to summary.json with the provenance added.
     make_plots
         Whether to write the PNG figures.
+    netcdf_file
+        A results.nc already written (the run's streamed file): moved into place when it
+        is in ``out_dir``, else copied, instead of writing ``dataset`` again.
+    documents
+        Further files to write with the set: file name to UTF-8 text.
+    timeseries_csv
+        Whether to write timeseries.csv.
 
     Returns
     -------
     dict[str, pathlib.Path]
-        File kind to final path: ``"netcdf"``, ``"summary"``, ``"timeseries"`` and, for each
-        figure, ``"plot_<name>"`` (for example ``"plot_tow_force"``).
+        File kind to final path: ``"netcdf"``, ``"summary"``, ``"timeseries"``, for each
+        figure ``"plot_<name>"`` (for example ``"plot_tow_force"``) and for each document
+        its name without suffix (``"report"``).
 
     Raises
     ------
     NotADirectoryError
         If ``out_dir`` exists and is not a directory.
+    OSError
+        If a file cannot be written; ``out_dir`` then keeps its older files.
     """
     out_dir = Path(out_dir)
-    # Stage next to the real location so the final renames stay on one filesystem.
     location = out_dir.resolve()
     if location.exists() and not location.is_dir():
         raise NotADirectoryError(f"output path exists and is not a directory: {out_dir}")
-    location.parent.mkdir(parents=True, exist_ok=True)
-    staging = location.parent / f".{location.name}.partial-{uuid.uuid4().hex[:12]}"
-    staging.mkdir()
+    created = not location.exists()
+    location.mkdir(parents=True, exist_ok=True)
+    # Inside the target, not beside it: the final renames never cross a file system.
+    staging = location / f"{STAGING_PREFIX}{uuid.uuid4().hex[:12]}"
     try:
-        staged = _write_staged(dataset, staging, summary, make_plots)
-        _move_into_place(staging, list(staged.values()), location)
-    finally:
+        staging.mkdir()
+        staged = {"summary": write_summary(dataset, summary, staging / SUMMARY_FILENAME)}
+        staged |= _stage_netcdf(dataset, staging, netcdf_file, location)
+        if timeseries_csv:
+            staged["timeseries"] = write_timeseries_csv(dataset, staging / TIMESERIES_FILENAME)
+        if make_plots:
+            for path in plots.save_all(dataset, staging):
+                staged[f"plot_{path.stem}"] = path
+        for name, text in (documents or {}).items():
+            path = staging / name
+            path.write_text(text, encoding="utf-8")
+            staged[path.stem] = path
+        _move_into_place(staged, location)
+    except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
-    return {kind: out_dir / filename for kind, filename in staged.items()}
+        if created:
+            remove_if_empty(location)
+        raise
+    shutil.rmtree(staging, ignore_errors=True)
+    return {kind: out_dir / _final_name(kind, path) for kind, path in staged.items()}
 
 
-def _write_staged(
-    dataset: xr.Dataset, staging: Path, summary: Mapping[str, Any], make_plots: bool
-) -> dict[str, str]:
-    # The summary is cheap and the likeliest to be rejected, so it goes first to fail fast.
-    staged = {"summary": write_summary(dataset, summary, staging / SUMMARY_FILENAME).name}
-    staged["netcdf"] = write_netcdf(dataset, staging / NETCDF_FILENAME).name
-    staged["timeseries"] = write_timeseries_csv(dataset, staging / TIMESERIES_FILENAME).name
-    if make_plots:
-        for path in plots.save_all(dataset, staging):
-            staged[f"plot_{path.stem}"] = path.name
-    return staged
+def _stage_netcdf(dataset, staging: Path, netcdf_file, location: Path) -> dict[str, Path]:
+    if netcdf_file is None:
+        return {"netcdf": write_netcdf(dataset, staging / NETCDF_FILENAME)}
+    netcdf_file = Path(netcdf_file).resolve()
+    if netcdf_file.parent == location:  # moved by rename with the rest
+        return {"netcdf": netcdf_file}
+    # elsewhere, perhaps on another file system: a copy, never a cross-device rename
+    return {"netcdf": Path(shutil.copyfile(netcdf_file, staging / NETCDF_FILENAME))}
 
 
-def _move_into_place(staging: Path, filenames: list[str], location: Path) -> None:
-    if not location.exists():
-        try:
-            os.rename(staging, location)
-            return
-        except OSError:
-            if not location.is_dir():  # not a lost race with another creator: real failure
-                raise
+def _move_into_place(staged: dict[str, Path], location: Path) -> None:
+    targets = {kind: location / _final_name(kind, path) for kind, path in staged.items()}
     # Check first so that a blocked target cannot leave the set half replaced.
-    for filename in filenames:
-        if (location / filename).is_dir():
-            raise IsADirectoryError(f"cannot replace directory {location / filename}")
-    # summary.json goes last, so a new summary marks that the other files are new as well.
-    for filename in sorted(filenames, key=lambda filename: filename == SUMMARY_FILENAME):
-        os.replace(staging / filename, location / filename)
+    for target in targets.values():
+        if target.is_dir():
+            raise IsADirectoryError(f"cannot replace directory {target}")
+    # Without its summary the folder no longer claims a complete set while it changes.
+    (location / SUMMARY_FILENAME).unlink(missing_ok=True)
+    # a staged file may still be in the folder under a known name (the streamed file)
+    keep = {target.name for target in targets.values()} | {
+        path.name for path in staged.values() if path.parent == location
+    }
+    for name in sorted(result_filenames() - keep):
+        (location / name).unlink(missing_ok=True)
+    for kind in sorted(staged, key=lambda kind: kind == "summary"):
+        os.replace(staged[kind], targets[kind])
+
+
+def _final_name(kind: str, path: Path) -> str:
+    # the streamed file is renamed to results.nc; every staged file keeps its name
+    return NETCDF_FILENAME if kind == "netcdf" else path.name

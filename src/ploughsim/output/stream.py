@@ -1,0 +1,206 @@
+"""Store a run's recorded rows while it runs: in chunks, in memory or streamed to NetCDF.
+
+A row is one recorded step as the recorder builds it (a dict of channels). Rows are held
+only until a chunk is full (`CHUNK_ROWS`, or `CHUNK_SECONDS` of wall-clock time), then
+turned into compact arrays and handed to a sink: `MemorySink` keeps the arrays (the
+Python API without an output folder), `NetcdfSink` appends them to a NetCDF4 file whose
+``time`` and ``trench_station`` dimensions are unlimited. Either way memory no longer
+grows with a dict per step, and the streamed file is closed after every chunk, so a run
+killed outright leaves a file that plain xarray reads up to its last chunk (its
+``termination`` then says so, see `RUNNING_TERMINATION`).
+
+The variables, their attributes and the Dataset attributes are those of
+:mod:`ploughsim.results`; this module only decides how and when they are stored.
+"""
+
+from __future__ import annotations
+
+import os
+import time as clock
+from pathlib import Path
+
+import netCDF4
+import numpy as np
+import xarray as xr
+
+from ploughsim import results
+from ploughsim.output.writers import netcdf_safe_attributes
+
+#: Rows held in memory before they are written out as one chunk (about 5 MB).
+CHUNK_ROWS = 1000
+#: Longest wall-clock time between two chunks, so the file of a slow run keeps up [s].
+CHUNK_SECONDS = 30.0
+#: HDF5 chunk length along the trench stations (one station per step ahead).
+TRENCH_CHUNK = 4096
+#: ``termination`` of a streamed file whose run has not written its end.
+RUNNING_TERMINATION = (
+    "incomplete: the run stopped before writing its end; results up to the last chunk"
+)
+#: The dimensions that grow as the run goes; every other dimension has a fixed size.
+GROWING_DIMENSIONS = ("time", "trench_station")
+
+
+class MemorySink:
+    """Keeps the chunks as numpy arrays and joins them into a Dataset at the end."""
+
+    def __init__(self):
+        self._chunks: dict[str, list[np.ndarray]] = {}
+        self._layout: dict[str, tuple] = {}
+
+    def append(self, variables: dict[str, tuple], labels: dict, attrs: dict) -> None:
+        """Add one chunk of variables, each ``(dims, values, attrs)``, growing along axis 0."""
+        del labels, attrs  # only the streamed file needs them before the end
+        for name, (dims, values, variable_attrs) in variables.items():
+            self._layout.setdefault(name, (dims, variable_attrs))
+            self._chunks.setdefault(name, []).append(values)
+
+    def finish(self, labels: dict, attrs: dict) -> xr.Dataset:
+        """The Dataset of every chunk, with the final attributes."""
+        variables = {
+            name: (dims, np.concatenate(self._chunks[name]), variable_attrs)
+            for name, (dims, variable_attrs) in self._layout.items()
+        }
+        self._chunks.clear()
+        return results.assemble_dataset(variables, labels.get("share_term", []), attrs)
+
+
+class NetcdfSink:
+    """Appends chunks to a NetCDF4 file, opened and closed again for every chunk.
+
+    Closing after each chunk keeps the file whole on disk between chunks (and lets
+    another process read it while the run goes on).
+    """
+
+    def __init__(self, path: str | os.PathLike[str]):
+        self.path = Path(path)
+        self._created = False
+
+    def append(self, variables: dict[str, tuple], labels: dict, attrs: dict) -> None:
+        """Append one chunk of variables, each ``(dims, values, attrs)``, to the file."""
+        with netCDF4.Dataset(self.path, "a" if self._created else "w", format="NETCDF4") as file:
+            if not self._created:
+                self._create(file, variables, labels)
+                self._created = True
+            # read before writing: a growing dimension's size is shared by its variables
+            starts = {
+                dimension: len(file.dimensions[dimension]) for dimension in GROWING_DIMENSIONS
+            }
+            for name, (dims, values, _) in variables.items():
+                start = starts[dims[0]]
+                file.variables[name][start : start + len(values)] = values
+            file.setncatts(netcdf_safe_attributes(attrs))
+
+    def _create(self, file, variables: dict[str, tuple], labels: dict) -> None:
+        for dimension in GROWING_DIMENSIONS:
+            file.createDimension(dimension, None)
+        for dimension, names in labels.items():
+            file.createDimension(dimension, len(names))
+            coordinate = file.createVariable(dimension, str, (dimension,))
+            coordinate[:] = np.array(names, dtype=object)
+        for name, (dims, values, variable_attrs) in variables.items():
+            for dimension, size in zip(dims[1:], values.shape[1:], strict=True):
+                if dimension not in file.dimensions:  # towline_node: no coordinate
+                    file.createDimension(dimension, size)
+            first = CHUNK_ROWS if dims[0] == "time" else TRENCH_CHUNK
+            variable = file.createVariable(
+                name,
+                "f8",
+                dims,
+                zlib=True,
+                complevel=4,
+                shuffle=True,
+                chunksizes=(first, *values.shape[1:]),
+                fill_value=np.nan,
+            )
+            extra = {}
+            if name not in results.COORDINATE_VARIABLES:
+                # how xarray marks non-dimension coordinates, so it reads them as such
+                extra["coordinates"] = "distance" if dims[0] == "time" else "trench_distance"
+            variable.setncatts(netcdf_safe_attributes(variable_attrs | extra))
+
+    def finish(self, labels: dict, attrs: dict) -> xr.Dataset:
+        """The file's Dataset (opened lazily, so a long run is not read into memory)."""
+        del labels
+        with netCDF4.Dataset(self.path, "a") as file:
+            file.setncatts(netcdf_safe_attributes(attrs))
+        return xr.open_dataset(self.path, engine="netcdf4")
+
+
+class RunStream:
+    """Receives a run's rows and stores them chunk by chunk (see the module docstring).
+
+    Parameters
+    ----------
+    scenario
+        The run's scenario (provenance attributes, seabed for the trench depth).
+    settings
+        The engine settings (provenance attributes).
+    trench
+        The run's :class:`ploughsim.model.trench.TrenchProfile`; its new stations are
+        stored with every chunk.
+    path
+        NetCDF file to stream to (created or overwritten), or None to keep the chunks in
+        memory.
+    chunk_rows
+        Rows per chunk.
+
+    Attributes
+    ----------
+    events : list of dict
+        The run's events so far; the owner appends to it, each chunk stores it.
+    """
+
+    def __init__(self, scenario, settings, trench, path=None, chunk_rows: int = CHUNK_ROWS):
+        from ploughsim.model.seabed import Seabed
+
+        self.scenario, self.settings, self.trench = scenario, settings, trench
+        self.sink = MemorySink() if path is None else NetcdfSink(path)
+        self.path = None if path is None else Path(path)
+        self.chunk_rows = chunk_rows
+        self.events: list[dict] = []
+        self._rows: list[dict] = []
+        self._reference_mechanical = 0.0
+        self._term_names: list[str] | None = None
+        self._stations_stored = 0
+        self._last_flush = clock.monotonic()
+        source = scenario.source
+        self._seabed = Seabed.from_deck(
+            scenario.deck.seabed, None if source is None else source.parent
+        )
+
+    def append(self, row: dict) -> None:
+        """Take one recorded row; write a chunk when one is full or due."""
+        if self._term_names is None:  # the first row: the run's reference values
+            self._reference_mechanical = results.mechanical_energy(row)
+            self._term_names = results.share_term_names(row)
+        self._rows.append(row)
+        due = clock.monotonic() - self._last_flush > CHUNK_SECONDS
+        if len(self._rows) >= self.chunk_rows or due:
+            self.flush()
+
+    def flush(self, termination: str = RUNNING_TERMINATION) -> None:
+        """Store the held rows and the trench's new stations as one chunk."""
+        variables = results.time_variables(self._rows, self._reference_mechanical)
+        variables |= self._new_trench_stations()
+        self.sink.append(variables, self._labels(), self._attributes(termination))
+        self._rows = []
+        self._last_flush = clock.monotonic()
+
+    def finish(self, termination: str) -> xr.Dataset:
+        """Store what is held, write the final attributes and return the run's Dataset."""
+        self.flush(termination)
+        return self.sink.finish(self._labels(), self._attributes(termination))
+
+    def _labels(self) -> dict:
+        return results.label_coordinates(self._term_names or [])
+
+    def _attributes(self, termination: str) -> dict:
+        return results.dataset_attributes(self.scenario, self.events, termination, self.settings)
+
+    def _new_trench_stations(self) -> dict[str, tuple]:
+        stations, floor = self.trench.distance, self.trench.floor
+        new = slice(self._stations_stored, stations.size)
+        self._stations_stored = stations.size
+        seabed = np.array([float(self._seabed.height(float(x), 0.0)) for x in stations[new]])
+        start = float(stations[0]) if stations.size else 0.0
+        return results.trench_variables(stations[new], floor[new], seabed, start)
