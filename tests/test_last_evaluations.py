@@ -21,7 +21,9 @@ EXAMPLE = Path(__file__).parent.parent / "examples" / "sandwaves.toml"
 
 
 def test_recorded_loads_are_the_engines_own_and_equal_a_fresh_evaluation(monkeypatch):
-    scenario = ploughsim.load_scenario(EXAMPLE).with_changes({"solver.duration": 3.0})
+    scenario = ploughsim.load_scenario(EXAMPLE).with_changes(
+        {"solver.duration": 3.0, "output.record_period": 0.0}  # every step: one row per call
+    )
     found = {"hit": 0, "miss": 0}
     matching = adapter.LastEvaluations.matching
 

@@ -33,7 +33,10 @@ def read_csv(path: Path) -> tuple[list[str], list[list[str]]]:
 
 
 def leftovers(parent: Path, name: str) -> list[Path]:
-    return [path for path in parent.iterdir() if path.name.startswith(f".{name}.partial")]
+    """Staging folders left beside or inside the result folder ``parent / name``."""
+    inside = parent / name
+    places = [parent, *([inside] if inside.is_dir() else [])]
+    return [path for place in places for path in place.iterdir() if ".partial" in path.name]
 
 
 def test_netcdf_round_trip(synthetic_results, tmp_path):

@@ -142,7 +142,7 @@ class RunStream:
         NetCDF file to stream to (created or overwritten), or None to keep the chunks in
         memory.
     chunk_rows
-        Rows per chunk.
+        Rows per chunk; None: `CHUNK_ROWS`.
 
     Attributes
     ----------
@@ -150,13 +150,13 @@ class RunStream:
         The run's events so far; the owner appends to it, each chunk stores it.
     """
 
-    def __init__(self, scenario, settings, trench, path=None, chunk_rows: int = CHUNK_ROWS):
+    def __init__(self, scenario, settings, trench, path=None, chunk_rows: int | None = None):
         from ploughsim.model.seabed import Seabed
 
         self.scenario, self.settings, self.trench = scenario, settings, trench
         self.sink = MemorySink() if path is None else NetcdfSink(path)
         self.path = None if path is None else Path(path)
-        self.chunk_rows = chunk_rows
+        self.chunk_rows = CHUNK_ROWS if chunk_rows is None else chunk_rows
         self.events: list[dict] = []
         self._rows: list[dict] = []
         self._reference_mechanical = 0.0
