@@ -274,6 +274,33 @@ def test_write_failure_during_the_run_stops_it_in_one_line(tmp_path, capsys, mon
     assert hidden_staging(out, tmp_path) == []
 
 
+def test_netcdf_write_failures_get_the_systems_reason(tmp_path, monkeypatch):
+    class Failing:
+        def __init__(self, *arguments, **keywords):
+            raise RuntimeError("NetCDF: HDF error")
+
+    class Full:
+        f_bavail, f_flag = 0, 0
+
+    monkeypatch.setattr(stream.netCDF4, "Dataset", Failing)
+    monkeypatch.setattr(stream.os, "statvfs", lambda path: Full())
+    with pytest.raises(OSError) as raised:
+        stream.NetcdfSink(tmp_path / "results.nc").append({}, {}, {})
+    assert raised.value.errno == errno.ENOSPC
+
+    class ReadOnly:
+        f_bavail, f_flag = 9, os.ST_RDONLY
+
+    monkeypatch.setattr(stream.os, "statvfs", lambda path: ReadOnly())
+    with pytest.raises(OSError) as raised:
+        stream.NetcdfSink(tmp_path / "results.nc").append({}, {}, {})
+    assert raised.value.errno == errno.EROFS
+    ReadOnly.f_flag = 0
+    with pytest.raises(OSError, match="HDF error") as raised:
+        stream.NetcdfSink(tmp_path / "results.nc").append({}, {}, {})
+    assert raised.value.errno == errno.EIO
+
+
 # --- defect 12: a result folder holds one run ------------------------------------------
 
 

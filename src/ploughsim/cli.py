@@ -102,10 +102,14 @@ def _run_and_write(arguments, scenario, out: Path, created: bool, stop) -> int:
         print(f"{prefix if isinstance(error, SteadyStateError) else ''}{error}", file=sys.stderr)
         return EXIT_DECK_ERROR
     except OSError as error:  # a chunk could not be written: what is on disk may be torn
-        streamed.unlink(missing_ok=True)
-        if created:
-            remove_if_empty(out)
-        print(f"cannot write results to {out}/ during the run: {error}", file=sys.stderr)
+        try:
+            streamed.unlink(missing_ok=True)
+            if created:
+                remove_if_empty(out)
+            left = ""
+        except OSError:  # on a file system gone read-only nothing can be removed
+            left = f"; the partial {streamed} could not be removed"
+        print(f"cannot write results to {out}/ during the run: {error}{left}", file=sys.stderr)
         return EXIT_OUTPUT_ERROR
     documents = {}
     if arguments.report:

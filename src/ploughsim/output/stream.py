@@ -15,6 +15,7 @@ The variables, their attributes and the Dataset attributes are those of
 
 from __future__ import annotations
 
+import errno
 import os
 import time as clock
 from pathlib import Path
@@ -76,7 +77,22 @@ class NetcdfSink:
         self._created = False
 
     def append(self, variables: dict[str, tuple], labels: dict, attrs: dict) -> None:
-        """Append one chunk of variables, each ``(dims, values, attrs)``, to the file."""
+        """Append one chunk of variables, each ``(dims, values, attrs)``, to the file.
+
+        Raises
+        ------
+        OSError
+            If the chunk cannot be written (ENOSPC when the disk is full).
+        """
+        try:
+            self._append(variables, labels, attrs)
+        except (RuntimeError, OSError) as error:
+            if isinstance(error, OSError) and (error.errno or 0) > 0:
+                raise
+            # netCDF4 reports HDF5 failures without the system's errno (or a negative one)
+            raise write_error(error, self.path) from error
+
+    def _append(self, variables: dict[str, tuple], labels: dict, attrs: dict) -> None:
         with netCDF4.Dataset(self.path, "a" if self._created else "w", format="NETCDF4") as file:
             if not self._created:
                 self._create(file, variables, labels)
@@ -124,6 +140,20 @@ class NetcdfSink:
         with netCDF4.Dataset(self.path, "a") as file:
             file.setncatts(netcdf_safe_attributes(attrs))
         return xr.open_dataset(self.path, engine="netcdf4")
+
+
+def write_error(error: Exception, path: Path) -> OSError:
+    """The OSError behind a netCDF4 write failure: EROFS when the file system has become
+    read-only, ENOSPC when it has no room left, else EIO with netCDF's own message."""
+    try:
+        status = os.statvfs(path.parent)
+    except OSError:
+        status = None
+    if status is not None and status.f_flag & os.ST_RDONLY:
+        return OSError(errno.EROFS, os.strerror(errno.EROFS), str(path))
+    if status is not None and status.f_bavail == 0:
+        return OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
+    return OSError(errno.EIO, f"cannot write {path} ({error})")
 
 
 class RunStream:
