@@ -106,14 +106,17 @@ def test_streamed_write_moves_the_file_and_reads_from_its_new_place(onshore, tmp
     assert results.summary()["termination"] == "completed"
 
 
-def test_a_killed_run_leaves_a_readable_file_up_to_its_last_chunk(tmp_path):
+def start_long_run(tmp_path: Path, output) -> tuple[subprocess.Popen, Path]:
+    """``ploughsim run`` of a 600 s deck keeping every step, in a child process."""
     deck = short_deck(tmp_path, "600 s", FAST_CHUNKS)
     out = tmp_path / "out"
-    child = subprocess.Popen(
-        [sys.executable, "-m", "ploughsim.cli", "run", str(deck), "--out", str(out), "--quiet"],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    command = [sys.executable, "-m", "ploughsim.cli", "run", str(deck), "--out", str(out)]
+    child = subprocess.Popen([*command, "--quiet"], stdout=output, stderr=output, text=True)
+    return child, out
+
+
+def test_a_killed_run_leaves_a_readable_file_up_to_its_last_chunk(tmp_path):
+    child, out = start_long_run(tmp_path, subprocess.DEVNULL)
     streamed = out / writers.STREAM_FILENAME
     try:
         wait_for(lambda: streamed.exists(), 120.0)
@@ -356,14 +359,7 @@ def test_a_stop_request_ends_the_run_as_interrupted(onshore):
 
 @pytest.mark.parametrize(("number", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_signals_stop_the_run_and_write_what_it_computed(tmp_path, number, code):
-    deck = short_deck(tmp_path, "600 s", FAST_CHUNKS)
-    out = tmp_path / "out"
-    child = subprocess.Popen(
-        [sys.executable, "-m", "ploughsim.cli", "run", str(deck), "--out", str(out), "--quiet"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    child, out = start_long_run(tmp_path, subprocess.PIPE)
     try:
         wait_for(lambda: (out / writers.STREAM_FILENAME).exists(), 120.0)  # stepping
         time.sleep(1.0)
