@@ -357,6 +357,17 @@ def test_a_stop_request_ends_the_run_as_interrupted(onshore):
     assert stop.exit_code == 130
 
 
+def test_a_run_stopped_before_its_first_step_still_writes_a_whole_set(onshore, tmp_path):
+    stop = StopRequest()
+    stop.request(signal.SIGTERM)
+    results = ploughsim.simulate(onshore, stream_to=tmp_path / writers.STREAM_FILENAME, stop=stop)
+    assert results.data.sizes["time"] == 0 and results.termination == "interrupted"
+    assert "no steps recorded" in cli._summary_table(results.summary())
+    files = results.write(tmp_path)
+    assert {"netcdf", "summary", "timeseries", "plot_tow_force"} <= set(files)
+    assert stop.exit_code == 143
+
+
 @pytest.mark.parametrize(("number", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_signals_stop_the_run_and_write_what_it_computed(tmp_path, number, code):
     child, out = start_long_run(tmp_path, subprocess.PIPE)

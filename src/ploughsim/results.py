@@ -288,6 +288,14 @@ SUMMARY_CHANNELS = (
 )
 
 
+def _over_time(values: xr.DataArray, statistic: str) -> list:
+    """A statistic over time of a per-side channel; None per side when nothing was
+    recorded (a run stopped before its first step)."""
+    if values.sizes["time"] == 0:
+        return [None] * values.size
+    return [float(value) for value in getattr(values, statistic)("time").values]
+
+
 class Results:
     """Results of one run.
 
@@ -336,17 +344,15 @@ class Results:
         for name in ("skid_normal_force", "depth_cylinder_force", "steering_cylinder_force"):
             channels[name] = {
                 "units": "N",
-                "mean": [float(v) for v in window[name].mean("time").values],
-                "maximum": [float(v) for v in window[name].max("time").values],
+                "mean": _over_time(window[name], "mean"),
+                "maximum": _over_time(window[name], "max"),
             }
         joint = window["skid_arm_joint_force"]
         channels["skid_arm_joint_force"] = {
             "units": "N",
             "frame": "body (x forward, y port, z up); force of arm on frame",
-            "mean": joint.mean("time").values.tolist(),
-            "maximum_magnitude": [
-                float(v) for v in np.sqrt((joint**2).sum("component")).max("time").values
-            ],
+            "mean": joint.mean("time").values.tolist() if joint.sizes["time"] else None,
+            "maximum_magnitude": _over_time(np.sqrt((joint**2).sum("component")), "max"),
         }
         balance = self.data["energy_balance_error"].values
         return {

@@ -264,7 +264,9 @@ def timeseries_columns(dataset: xr.Dataset) -> dict[str, np.ndarray]:
             continue
         other_dimensions = [dimension for dimension in variable.dims if dimension != "time"]
         # C-order reshape makes the last dimension vary fastest, matching itertools.product.
-        values = variable.transpose("time", *other_dimensions).values.reshape(time_steps, -1)
+        # the width in full, not -1: a run stopped before its first step has no rows
+        width = math.prod(variable.sizes[dimension] for dimension in other_dimensions)
+        values = variable.transpose("time", *other_dimensions).values.reshape(time_steps, width)
         label_lists = [_dimension_labels(dataset, dimension) for dimension in other_dimensions]
         for index, labels in enumerate(itertools.product(*label_lists)):
             column = _column_name("_".join([str(name), *labels]), variable)
