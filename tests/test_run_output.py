@@ -340,20 +340,24 @@ def test_run_says_which_files_it_left_alone(tmp_path, capsys):
 # --- defect 4: Ctrl-C and SIGTERM -------------------------------------------------------
 
 
-def test_a_stop_request_ends_the_run_as_interrupted(onshore):
-    stop = StopRequest()
-    original = stream.RunStream.append
+def test_a_stop_request_ends_the_run_and_keeps_its_last_row(onshore):
+    """Stopped between two record times, the run still keeps the last state it built."""
+    from ploughsim import simulation
 
-    def append_then_stop(self, row):
+    stop = StopRequest()
+    original = simulation.Recorder._store
+
+    def store_then_stop(self, row):
         original(self, row)
-        if row["time"] >= 0.5:
+        if row["time"] >= 0.55 - 1e-9:
             stop.request(signal.SIGINT)
 
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(stream.RunStream, "append", append_then_stop)
+        patch.setattr(simulation.Recorder, "_store", store_then_stop)
         results = ploughsim.simulate(onshore, stop=stop)
     assert results.termination == "interrupted"
-    assert 0.5 <= float(results.data.time[-1]) < 0.7
+    times = results.data.time.values
+    assert times[-1] == pytest.approx(0.55) and times[-2] == pytest.approx(0.5)
     assert stop.exit_code == 130
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 
 import numpy as np
 from tqdm.auto import tqdm
@@ -88,6 +89,7 @@ class Recorder:
         self.final = False
         self.steps = 0  # rows built, kept or not
         self._keep = True
+        self._unkept: dict | None = None  # the last row built, when it was not kept
         #: OSError of storing a chunk (full disk...): raised by `simulate` after the run
         self.output_error: OSError | None = None
         self._last_time: float | None = None
@@ -288,12 +290,20 @@ class Recorder:
 
     def _store(self, row: dict) -> None:
         """Hand the step's row to the stream if this step is kept; count it either way."""
+        self._unkept = None if self._keep else row
         if self._keep and self.output_error is None:
             try:
                 self.stream.append(row)
             except OSError as error:  # raised here, Exudyn would bury it in its own text
                 self.output_error = error
         self.steps += 1
+
+    def store_last_row(self) -> None:
+        """Keep the last row built even if it fell between two record times: the state
+        just before a run diverged or was stopped is the one worth having."""
+        if self._unkept is not None and self.output_error is None:
+            self.stream.append(self._unkept)
+            self._unkept = None
 
     def _towline_length(self) -> float:
         towline = self.model.towline
@@ -385,7 +395,7 @@ def _time_domain_model(
 def simulate(
     scenario: Scenario,
     progress: bool = False,
-    stream_to=None,
+    stream_to: str | os.PathLike[str] | None = None,
     stop: StopRequest | None = None,
 ) -> Results:
     """Run the scenario in the time domain and return its results.
@@ -487,6 +497,7 @@ def simulate(
         elif recorder.termination == "completed":
             recorder.final = True  # the last state: record it, advance nothing
             recorder(engine.state(engine.current_time()))
+        recorder.store_last_row()
     finally:
         bar.close()
         if isinstance(run_model.towline, CoupledDynamicTowline):
