@@ -147,7 +147,8 @@ def test_check_refuses_a_deck_without_a_steady_state(tmp_path, capsys):
     deck = write_deck(
         tmp_path,
         "onshore_field_trial.toml",
-        {"seabed.kind": "slope", "seabed.transverse_slope": "20 deg"},
+        # inside the linkage's reach (0.400 m), but the shoes cannot reach the bed
+        {"control.target_depth": "0.40 m"},
     )
     refused(capsys, ["check", str(deck)], "no steady towing state")
 
