@@ -89,6 +89,7 @@ def _run(arguments) -> int:
 def _run_and_write(arguments, scenario, out: Path, created: bool, stop) -> int:
     """Run the scenario streaming into ``out`` and write its result set there."""
     from ploughsim.deck.loader import DeckError
+    from ploughsim.depth_range import steady_failure_message
     from ploughsim.output.folder import remove_if_empty
     from ploughsim.output.writers import STREAM_FILENAME, foreign_files
     from ploughsim.simulation import simulate
