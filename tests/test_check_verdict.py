@@ -40,7 +40,7 @@ def test_check_and_run_refuse_an_unsolvable_depth_alike(tmp_path, capsys, onshor
     deck = tmp_path / "shallow.toml"
     text = EXAMPLE.read_text(encoding="utf-8")
     text = text.replace('target_depth = "0.8 m"', 'target_depth = "0.40 m"')
-    deck.write_text(text.replace('directory = "../out/onshore_field_trial"', 'directory = "out"'))
+    deck.write_text(text)  # its results would go to out/ beside it
     assert main(["check", str(deck)]) == 2
     checked = capsys.readouterr().err
     assert main(["run", str(deck), "--quiet"]) == 2

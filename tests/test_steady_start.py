@@ -3,9 +3,10 @@
 Reference: the steady-state solve (no time stepping). Before the vessel was given its
 tow velocity in the steady solve, the towline damping saw a closing rate of V cos(psi)
 at t = 0: the flat-sand tow force jumped +0.70 % and the plough surged 3.4 % for 20 s;
-the onshore example +2.1 % with a 13 % surge. Measured now: both jumps below 1e-9 and
-surges below 1e-7, with and without damping. The limits (0.1 % and 0.5 %, the issue's)
-still catch that old start.
+the onshore example +2.1 % with a 13 % surge. Measured now (25 s runs): no jump at t = 0
+(the same tow force to the last bit), the tow force within 2e-11 and the speed within
+1e-10 of steady throughout, with and without damping. The limits (0.1 % and 0.5 %, the
+issue's) still catch that old start.
 """
 
 from __future__ import annotations

@@ -86,7 +86,7 @@ def _run(arguments) -> int:
     return code
 
 
-def _run_and_write(arguments, scenario, out: Path, created: bool, stop) -> int:
+def _run_and_write(arguments, scenario, out: Path, created: Path | None, stop) -> int:
     """Run the scenario streaming into ``out`` and write its result set there."""
     from ploughsim.deck.loader import DeckError
     from ploughsim.depth_range import steady_failure_message
@@ -99,20 +99,20 @@ def _run_and_write(arguments, scenario, out: Path, created: bool, stop) -> int:
     try:
         results = simulate(scenario, progress=not arguments.quiet, stream_to=streamed, stop=stop)
     except SteadyStateError as error:  # nothing to start from: the deck asks the impossible
-        if created:
-            remove_if_empty(out)
+        if created is not None:
+            remove_if_empty(out, created)
         print(steady_failure_message(scenario, error), file=sys.stderr)
         return EXIT_DECK_ERROR
     except DeckError as error:  # refused on building the run (vessel route, motion file)
-        if created:
-            remove_if_empty(out)
+        if created is not None:
+            remove_if_empty(out, created)
         print(error, file=sys.stderr)
         return EXIT_DECK_ERROR
     except OSError as error:  # a chunk could not be written: what is on disk may be torn
         try:
             streamed.unlink(missing_ok=True)
-            if created:
-                remove_if_empty(out)
+            if created is not None:
+                remove_if_empty(out, created)
             left = ""
         except OSError:  # on a file system gone read-only nothing can be removed
             left = f"; the partial {streamed} could not be removed"

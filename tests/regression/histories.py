@@ -21,9 +21,17 @@ PERIOD = 0.5
 #: Canonical runs: name -> (deck, changes).
 CASES: dict[str, tuple[str, dict]] = {
     "onshore_field_trial": ("examples/onshore_field_trial.toml", {"solver.duration": 10.0}),
+    # Newton to 1 N, not the default 100 N: under heave the number of Newton iterations a
+    # step takes flips with round-off, and at 100 N that alone moved this history by 1.1e-3
+    # between OpenBLAS kernels (tests/regression/spread.py); at 1 N, by 2.2e-6.
     "flat_sand_heave": (
         "examples/flat_sand.toml",
-        {"solver.duration": 10.0, "vessel.heave_amplitude": "1 m", "vessel.heave_period": "6 s"},
+        {
+            "solver.duration": 10.0,
+            "vessel.heave_amplitude": "1 m",
+            "vessel.heave_period": "6 s",
+            "solver.newton_absolute_tolerance": 1.0,
+        },
     ),
     "sandwaves": ("examples/sandwaves.toml", {"solver.duration": 10.0}),
     "sea_state_dynamic_line": ("examples/sea_state_tow.toml", {"solver.duration": 10.0}),

@@ -16,7 +16,7 @@ class OutputFolderError(Exception):
     """Results cannot be written to the folder; the message says why, in one line."""
 
 
-def prepare_output_folder(path: str | os.PathLike[str]) -> bool:
+def prepare_output_folder(path: str | os.PathLike[str]) -> Path | None:
     """Create the result folder if needed and check that files can be written in it.
 
     Parameters
@@ -26,9 +26,10 @@ def prepare_output_folder(path: str | os.PathLike[str]) -> bool:
 
     Returns
     -------
-    bool
-        Whether the folder was created by this call (so the caller can remove it again
-        if the run ends up writing nothing).
+    Path or None
+        The outermost folder this call created (the result folder or a parent of it), so
+        the caller can remove what it made if the run ends up writing nothing; None if the
+        folder was there already.
 
     Raises
     ------
@@ -44,7 +45,9 @@ def prepare_output_folder(path: str | os.PathLike[str]) -> bool:
             if not parent.is_dir():
                 raise OutputFolderError(f"{folder} is under {parent}, which is not a folder")
             break
-    created = not folder.exists()
+    missing = [folder, *folder.parents]
+    missing = [f for f in missing if not f.exists()]
+    created = missing[-1] if missing else None
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as error:
@@ -54,14 +57,21 @@ def prepare_output_folder(path: str | os.PathLike[str]) -> bool:
         os.close(handle)
         os.unlink(probe)
     except OSError as error:
-        if created:
-            folder.rmdir()
+        if created is not None:
+            remove_if_empty(folder, created)
         raise OutputFolderError(f"cannot write in {folder}: {error.strerror}") from None
     return created
 
 
-def remove_if_empty(path: str | os.PathLike[str]) -> None:
-    """Remove a folder that holds nothing (one created for a run that wrote nothing)."""
+def remove_if_empty(path: str | os.PathLike[str], up_to: Path | None = None) -> None:
+    """Remove a folder that holds nothing (one created for a run that wrote nothing).
+
+    With ``up_to`` (a parent of ``path``, or ``path`` itself), the empty parents up to and
+    including it go too: the folders :func:`prepare_output_folder` created.
+    """
     folder = Path(path)
-    if folder.is_dir() and not any(folder.iterdir()):
+    while folder.is_dir() and not any(folder.iterdir()):
         folder.rmdir()
+        if up_to is None or folder == Path(up_to):
+            break
+        folder = folder.parent
