@@ -150,12 +150,19 @@ def test_the_report_loads_without_errors_or_network_and_draws_every_plot(opened)
         assert state["traces"] > 0 and state["drawn"] > 0, state
         if state["canvas"] is not None:
             assert state["canvas"] > 0, state
-    lines = page.evaluate(
-        "() => Array.from(document.querySelectorAll("
-        "'#plot-tow-force .cartesianlayer path.js-line'))"
-        ".map(path => (path.getAttribute('d') || '').length)"
+    # The tow force and its terms are drawn as lines across the plot. A steady run draws
+    # them straight, which plotly simplifies to two points, so the test is their extent
+    # along x against the plot area's width, not the length of their SVG paths.
+    extents = page.evaluate(
+        """() => {
+          const plot = document.getElementById('plot-tow-force');
+          // the drag rectangle covers the plot area of the first subplot
+          const width = plot.querySelector('.draglayer .nsewdrag').getBBox().width;
+          return Array.from(plot.querySelectorAll('.cartesianlayer path.js-line'))
+            .map(path => path.getBBox().width / width);
+        }"""
     )
-    assert lines and min(lines) > 100  # the tow force and its terms are drawn as lines
+    assert extents and min(extents) > 0.5, extents
     assert opened.errors == []
     assert opened.outside == []
 
