@@ -393,6 +393,7 @@ class Results:
         A streamed run's file becomes the folder's results.nc (moved or copied, not
         written again), and `data` is read from there afterwards.
         """
+        from ploughsim.output.stream import open_results
         from ploughsim.output.writers import write_results
 
         files = write_results(
@@ -407,5 +408,5 @@ class Results:
         if self.source is not None:
             self.data.close()
             self.source = files["netcdf"]
-            self.data = xr.open_dataset(self.source, engine="netcdf4")
+            self.data = open_results(self.source)
         return files

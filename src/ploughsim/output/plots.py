@@ -346,8 +346,30 @@ FIGURES: dict[str, Callable[[xr.Dataset], Figure]] = {
 }
 
 
+#: Most points per line in a PNG figure: about eight per pixel of its 1200-pixel width.
+PLOT_POINTS = 10_000
+
+
+def thinned(dataset: xr.Dataset, points: int = PLOT_POINTS) -> xr.Dataset:
+    """Every k-th row along ``time`` and ``trench_station``, so that no line has more
+    than ``points`` points.
+
+    A long run's lines would otherwise cost matplotlib hundreds of MB (a 10 h run has
+    360 000 rows and 3.6 million trench stations); at a few tens of points per pixel the
+    figures look the same. results.nc keeps every row.
+    """
+    picks = {}
+    for dimension in ("time", "trench_station"):
+        size = dataset.sizes.get(dimension, 0)
+        if size > points:
+            # a strided slice: read from the file as such, not row by row
+            picks[dimension] = slice(None, None, math.ceil(size / points))
+    return dataset.isel(picks) if picks else dataset
+
+
 def save_all(dataset: xr.Dataset, out_dir: str | os.PathLike[str]) -> list[Path]:
-    """Save every figure of `FIGURES` as ``<name>.png`` in a directory.
+    """Save every figure of `FIGURES` as ``<name>.png`` in a directory, each line thinned
+    to at most `PLOT_POINTS` points (see `thinned`).
 
     Parameters
     ----------
@@ -363,6 +385,7 @@ def save_all(dataset: xr.Dataset, out_dir: str | os.PathLike[str]) -> list[Path]
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    dataset = thinned(dataset)
     saved = []
     for stem, make_figure in FIGURES.items():
         figure = make_figure(dataset)

@@ -41,6 +41,24 @@ RUNNING_TERMINATION = (
 GROWING_DIMENSIONS = ("time", "trench_station")
 
 
+#: HDF5 chunk cache per variable while a streamed file is read back [bytes]. netCDF's
+#: default (64 MiB per variable) fills up to the whole file across 60 variables as plots,
+#: summary and CSV read them; the chunks here are a few kB, so 1 MiB loses nothing.
+READ_CHUNK_CACHE = 2**20
+
+
+def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
+    """Open a results file lazily (values are read when used) with a small chunk cache."""
+    previous = netCDF4.get_chunk_cache()
+    netCDF4.set_chunk_cache(READ_CHUNK_CACHE)  # taken by each variable as the file opens
+    try:
+        # cache=False: xarray would otherwise keep every variable it has read in memory,
+        # which after the summary, plots and CSV is the whole run
+        return xr.open_dataset(path, engine="netcdf4", cache=False)
+    finally:
+        netCDF4.set_chunk_cache(*previous)
+
+
 class MemorySink:
     """Keeps the chunks as numpy arrays and joins them into a Dataset at the end."""
 
@@ -139,7 +157,7 @@ class NetcdfSink:
         del labels
         with netCDF4.Dataset(self.path, "a") as file:
             file.setncatts(netcdf_safe_attributes(attrs))
-        return xr.open_dataset(self.path, engine="netcdf4")
+        return open_results(self.path)
 
 
 def write_error(error: Exception, path: Path) -> OSError:

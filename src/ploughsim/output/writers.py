@@ -35,8 +35,8 @@ REPORT_FILENAME = "report.html"
 #: The file a run streams its results to while it runs; renamed to results.nc at its end,
 #: so one left in a folder is a run that was killed (read it with plain xarray).
 STREAM_FILENAME = "results.incomplete.nc"
-#: Rows of timeseries.csv converted to text at a time.
-CSV_ROWS = 10_000
+#: Rows of timeseries.csv converted to text at a time (about 10 MB of Python strings).
+CSV_ROWS = 1000
 #: Start of the name of the hidden folder in which a result set is staged.
 STAGING_PREFIX = ".partial-"
 
