@@ -25,7 +25,7 @@ import xarray as xr
 import ploughsim
 from ploughsim import cli
 from ploughsim.interruption import StopRequest
-from ploughsim.output import folder, stream, writers
+from ploughsim.output import folder, plots, stream, writers
 from ploughsim.simulation import record_interval
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -147,6 +147,19 @@ def test_timeseries_csv_written_in_slices_equals_one_piece(
     monkeypatch.setattr(writers, "CSV_ROWS", 7)
     sliced = writers.write_timeseries_csv(synthetic_results, tmp_path / "sliced.csv")
     assert sliced.read_text() == whole.read_text()
+
+
+def test_plots_of_a_long_run_are_thinned_and_the_file_is_read_lazily(tmp_path):
+    long = xr.Dataset(
+        {"tow_force": ("time", np.arange(25_001.0)), "trench_depth": ("trench_station", np.ones(7))}
+    )
+    thinned = plots.thinned(long)
+    assert thinned.sizes["time"] <= plots.PLOT_POINTS < long.sizes["time"]
+    assert thinned.sizes["trench_station"] == 7
+    writers.write_netcdf(long, tmp_path / "long.nc")
+    with stream.open_results(tmp_path / "long.nc") as opened:
+        assert float(opened["tow_force"][-1]) == 25_000.0
+        assert not opened["tow_force"].variable._in_memory  # read when used, not kept
 
 
 def test_the_csv_is_optional(synthetic_results, tmp_path):
