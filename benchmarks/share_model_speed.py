@@ -14,7 +14,7 @@ import sys
 import time
 
 import ploughsim
-from ploughsim.model.assembly import PloughModel
+from ploughsim.build import build_plough_model
 
 
 def main(duration: float = 20.0) -> None:
@@ -23,7 +23,7 @@ def main(duration: float = 20.0) -> None:
     )
     wedge = base.with_changes({"soil": {"preset": "dense-sand", "model": "wedge_mechanics"}})
     start = time.perf_counter()
-    PloughModel.from_scenario(wedge)
+    build_plough_model(wedge)
     build = time.perf_counter() - start
     walls = {}
     for name, scenario in (("calibrated", base), ("wedge_mechanics", wedge)):

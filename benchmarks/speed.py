@@ -12,8 +12,8 @@ import sys
 import time
 
 import ploughsim
+from ploughsim.build import build_plough_model
 from ploughsim.engine.exudyn_adapter import EngineSettings, ExudynPlough
-from ploughsim.model.assembly import PloughModel
 
 
 def main(duration: float = 30.0) -> None:
@@ -26,7 +26,7 @@ def main(duration: float = 30.0) -> None:
     full = ploughsim.simulate(scenario)
     full_wall = time.perf_counter() - start
 
-    model = PloughModel.from_scenario(scenario)
+    model = build_plough_model(scenario)
     steady = ploughsim.steady_state(scenario, model)
     settings = EngineSettings(deck.solver.time_step, duration, deck.solver.spectral_radius, 100.0)
     bare = ExudynPlough(

@@ -28,7 +28,7 @@ import time
 import numpy as np
 
 import ploughsim
-from ploughsim.model.assembly import PloughModel
+from ploughsim.build import build_plough_model
 from ploughsim.model.coupled_towline import CoupledDynamicTowline
 
 SEGMENTS = (20, 40, 80)
@@ -83,7 +83,7 @@ def timed_simulate(scenario) -> tuple[float, str]:
 def main(duration: float = 20.0) -> None:
     base = dynamic_scenario(SEGMENTS[0], duration)
     deck = base.deck
-    model = PloughModel.from_scenario(base)
+    model = build_plough_model(base)
     steady = ploughsim.steady_state(base, model)  # end points do not depend on N
     speed = float(model.speed)
 

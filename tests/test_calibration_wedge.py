@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from ploughsim.build import build_plough_model
 from ploughsim.calibration import TowLog, calibrate
 from ploughsim.deck.loader import Scenario, validate_raw
-from ploughsim.model.assembly import PloughModel
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 TRUE_FRICTION_ANGLE = math.radians(34.0)
@@ -41,7 +41,7 @@ def hand_submerged_weight(deck) -> float:
 
 def test_wedge_friction_angle_is_recovered_within_its_interval(wedge_sand):
     truth = wedge_sand.with_changes({"soil.friction_angle": TRUE_FRICTION_ANGLE})
-    model = PloughModel.from_scenario(truth).heel_and_share.soil
+    model = build_plough_model(truth).heel_and_share.soil
     mu = truth.deck.plough.skids.friction_coefficient
     weight = hand_submerged_weight(truth.deck)
     depth = np.array([1.0, 1.3, 1.6, 1.9, 2.2, 1.5])

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import ploughsim
+from ploughsim.build import build_plough_model
 from ploughsim.control import (
     DepthController,
     DepthControllerParameters,
@@ -43,7 +44,7 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "flat_sand.toml"
 
 @pytest.fixture(scope="module")
 def model() -> PloughModel:
-    return PloughModel.from_scenario(ploughsim.load_scenario(EXAMPLE))
+    return build_plough_model(ploughsim.load_scenario(EXAMPLE))
 
 
 # ------------------------------------------------------------------------------------ PID
@@ -274,7 +275,7 @@ def bicycle_run(model, y0, route=None, offset=0.0, duration=1500.0, h=0.5):
         SPEED,
         wheelbase,
         natural_frequency=2.0 * SPEED / wheelbase,
-        maximum_angle=model.scenario.deck.plough.steering.maximum_angle,
+        maximum_angle=ploughsim.load_scenario(EXAMPLE).deck.plough.steering.maximum_angle,
         rate_limit=math.radians(1.0),
     )
     controller = SteeringController(parameters)
@@ -383,8 +384,8 @@ def test_estimated_depth_hand_values(model) -> None:
     expected = 18.95 * math.sin(theta) + 2.0 * math.cos(theta)
     assert estimated_share_depth(geometry, theta, 0.0) == pytest.approx(expected, abs=1e-12)
     # A shoe fixed to its arm tilts with the body: its rear end (x = 18.95 - 1.5 m) bears.
-    rigid = PloughModel.from_scenario(
-        model.scenario.with_changes({"plough.skids.shoe_mount": "rigid"})
+    rigid = build_plough_model(
+        ploughsim.load_scenario(EXAMPLE).with_changes({"plough.skids.shoe_mount": "rigid"})
     ).geometry
     expected = (18.95 - 1.5) * math.sin(theta) + 2.0 * math.cos(theta)
     assert estimated_share_depth(rigid, theta, 0.0) == pytest.approx(expected, abs=1e-12)
@@ -421,9 +422,9 @@ def test_estimated_depth_equals_the_true_depth_on_a_flat_bed(model, pitch, arm) 
 
 
 def test_estimate_and_reference_length_match_the_steady_tow(model) -> None:
-    steady = ploughsim.steady_state(model.scenario, model)
+    steady = ploughsim.steady_state(ploughsim.load_scenario(EXAMPLE), model)
     geometry = model.geometry
-    skids = model.scenario.deck.plough.skids
+    skids = ploughsim.load_scenario(EXAMPLE).deck.plough.skids
     # The pivoting shoe lies flat: it sinks by its normal force over its whole stiffness.
     sinkage = steady.skid_normal_force[0] / skids.contact_stiffness
     assert steady.skid_sinkage[0] == pytest.approx(sinkage, rel=1e-9)
@@ -490,7 +491,7 @@ def depth_run(model, parameters, disturbance, duration=600.0, h=0.1):
 
 
 def depth_parameters(model, **changes):
-    skids = model.scenario.deck.plough.skids
+    skids = ploughsim.load_scenario(EXAMPLE).deck.plough.skids
     time_constant = 20.0
     settings = dict(
         target_depth=2.0,

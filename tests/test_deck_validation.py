@@ -121,9 +121,9 @@ def test_out_of_range_and_unknown_names_give_the_allowed_values(dotted, value, m
     raw = _raw_with(dotted, value)
     with pytest.raises(DeckError) as error:
         scenario = ploughsim.Scenario(validate_raw(raw))
-        from ploughsim.model.assembly import PloughModel
+        from ploughsim.build import build_plough_model
 
-        PloughModel.from_scenario(scenario)
+        build_plough_model(scenario)
     text = str(error.value)
     assert dotted.split(".")[0] in text and message in text
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import ploughsim
-from ploughsim.model.assembly import PloughModel
+from ploughsim.build import build_plough_model
 
 EXAMPLE = Path(__file__).parent.parent / "examples" / "flat_sand.toml"
 WIRE = {
@@ -68,7 +68,7 @@ def test_line_outputs_of_the_coupled_run_match_the_catenary(calm):
     layback = np.hypot(span.sel(component="x"), span.sel(component="y"))
     assert np.abs(layback - data.towline_layback).max() < 1e-3
     steady = ploughsim.steady_state(scenario)
-    model = PloughModel.from_scenario(scenario)
+    model = build_plough_model(scenario)
     bridle = steady.loads.parts["bridle_position"]
     chord = steady.vessel_position - bridle
     horizontal = float(np.hypot(*chord[:2]))

@@ -23,11 +23,11 @@ from hypothesis import strategies as st
 from test_cpt import _ags
 
 import ploughsim
+from ploughsim.build import build_plough_model
 from ploughsim.calibration import TowLogError, read_tow_log
 from ploughsim.cli import main
 from ploughsim.deck.loader import DeckError, validate_raw
 from ploughsim.deck.toml_writer import dumps
-from ploughsim.model.assembly import PloughModel
 from ploughsim.soil.cpt import CPTError, read_cpt_ags4, read_cpt_csv
 from ploughsim.units import to_si
 
@@ -59,7 +59,7 @@ def _raw_with(dotted: str, value) -> dict:
 def _refusal(raw: dict) -> DeckError:
     """The DeckError of a raw deck, from validation or from building the model."""
     with pytest.raises(DeckError) as error:
-        PloughModel.from_scenario(ploughsim.Scenario(validate_raw(raw)))
+        build_plough_model(ploughsim.Scenario(validate_raw(raw)))
     return error.value
 
 

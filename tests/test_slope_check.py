@@ -6,8 +6,8 @@ import math
 from pathlib import Path
 
 import ploughsim
+from ploughsim.build import build_plough_model
 from ploughsim.cli import main
-from ploughsim.model.assembly import PloughModel
 from ploughsim.model.slope_check import slope_warnings
 
 EXAMPLE = Path(__file__).parent.parent / "examples" / "onshore_field_trial.toml"
@@ -22,11 +22,11 @@ def test_a_slope_steeper_than_atan_mu_is_reported_and_a_gentle_one_is_not():
             "plough.skids.friction_coefficient": mu,
         }
     )
-    messages = slope_warnings(PloughModel.from_scenario(steep))
+    messages = slope_warnings(build_plough_model(steep))
     assert len(messages) == 1 and "longitudinal slope of 18.0 deg" in messages[0]
     assert f"{math.degrees(math.atan(mu)):.1f} deg" in messages[0]
     gentle = steep.with_changes({"seabed.longitudinal_slope": "10 deg"})
-    assert slope_warnings(PloughModel.from_scenario(gentle)) == []
+    assert slope_warnings(build_plough_model(gentle)) == []
 
 
 def test_check_prints_the_warning(tmp_path, capsys):

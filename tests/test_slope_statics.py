@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 import ploughsim
-from ploughsim.model.assembly import PloughModel
+from ploughsim.build import build_plough_model
 
 EXAMPLE = Path(__file__).parent.parent / "examples" / "flat_sand.toml"
 
@@ -33,7 +33,7 @@ def test_tow_force_on_a_longitudinal_slope_satisfies_the_global_balance(angle):
     T (cos psi + k sin psi) = F_h + k (W' + F_v),  k = tan(alpha + atan mu).
     """
     scenario, sloped = steady_on(longitudinal_slope=angle)
-    weight = PloughModel.from_scenario(scenario).geometry.total_submerged_weight
+    weight = build_plough_model(scenario).geometry.total_submerged_weight
     mu = scenario.deck.plough.skids.friction_coefficient
     assert scenario.deck.plough.heel.friction_coefficient == mu
     k = math.tan(math.radians(angle) + math.atan(mu))

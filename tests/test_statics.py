@@ -15,7 +15,7 @@ import pytest
 from towing import steady_with_horizontal_towline
 
 import ploughsim
-from ploughsim.model.assembly import PloughModel
+from ploughsim.build import build_plough_model
 from ploughsim.model.geometry import configuration
 
 G = 9.80665
@@ -55,7 +55,7 @@ def closed_form(scenario, steady):
     force on the frame in body axes (x, z).
     """
     deck = scenario.deck
-    model = PloughModel.from_scenario(scenario)
+    model = build_plough_model(scenario)
     geometry = model.geometry
     config = configuration(geometry, steady.coordinates)
     depth = steady.share_depth
@@ -206,7 +206,7 @@ def seed_equation_1(steady, scenario):
     arm submerged weight, hinge-to-CG length and angle; l_c, l_d: hinge to the arm pin and
     to the frame pin; gamma0-theta0: the angle between those two.
     """
-    model = PloughModel.from_scenario(scenario)
+    model = build_plough_model(scenario)
     geometry = model.geometry
     config = configuration(geometry, steady.coordinates)
     hinge = config.arms[0].position
@@ -257,7 +257,7 @@ def test_lumped_form_with_horizontal_towline():
     scenario, steady = steady_with_horizontal_towline(scenario)
     assert abs(steady.tow_angle) < 1e-4
     deck = scenario.deck
-    weight = PloughModel.from_scenario(scenario).geometry.total_submerged_weight
+    weight = build_plough_model(scenario).geometry.total_submerged_weight
     mu = deck.plough.skids.friction_coefficient
     assert deck.plough.heel.friction_coefficient == mu
     lumped = mu * weight + sand_share_resistance(deck, deck.control.target_depth, deck.vessel.speed)

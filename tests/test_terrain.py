@@ -14,7 +14,8 @@ import xarray
 from pydantic import ValidationError
 from scipy.spatial import Delaunay
 
-from ploughsim.deck.seabed_schema import SeabedSection, build_terrain
+from ploughsim.build.terrain import build_terrain
+from ploughsim.deck.seabed_schema import SeabedSection
 from ploughsim.terrain import (
     CompositeTerrain,
     GriddedBathymetry,

@@ -21,9 +21,9 @@ import numpy as np
 import pytest
 
 import ploughsim
+from ploughsim.build import build_plough_model
+from ploughsim.build.terrain import build_seabed
 from ploughsim.control import skid_to_share_distance
-from ploughsim.model.assembly import PloughModel
-from ploughsim.model.seabed import Seabed
 
 EXAMPLE = Path(__file__).parent.parent / "examples" / "onshore_field_trial.toml"
 TARGET_DEPTH = 0.8  # the example's
@@ -40,9 +40,9 @@ def run(seabed_changes: dict, duration: float, speed: float = 1.0):
 
 def first_order_depth(scenario, tip_x: np.ndarray) -> np.ndarray:
     """Share depth of the first-order kinematic model at the tip positions [m]."""
-    model = PloughModel.from_scenario(scenario)
+    model = build_plough_model(scenario)
     length = skid_to_share_distance(model.geometry)
-    seabed = Seabed.from_deck(scenario.deck.seabed)
+    seabed = build_seabed(scenario.deck.seabed)
     grid = np.linspace(tip_x[0], tip_x[-1], 40_001)
     step = grid[1] - grid[0]
     tip_z = np.empty_like(grid)
@@ -99,7 +99,7 @@ def test_waves_much_longer_than_the_plough_are_followed():
     )
     tip_x = data.position.values[:, 0]
     depth = data.share_depth.values
-    bed = np.array([Seabed.from_deck(scenario.deck.seabed).height(float(x), 0.0) for x in tip_x])
+    bed = np.array([build_seabed(scenario.deck.seabed).height(float(x), 0.0) for x in tip_x])
     assert np.ptp(bed) > 0.6 * height  # the share did cross a good part of a wave
     assert np.ptp(depth) < 0.3 * np.ptp(bed)
     reference = first_order_depth(scenario, tip_x)

@@ -18,9 +18,9 @@ import pytest
 from towing import steady_with_horizontal_towline
 
 import ploughsim
+from ploughsim.build import build_plough_model
 from ploughsim.cli import main
 from ploughsim.deck.loader import Scenario, validate_raw
-from ploughsim.model.assembly import PloughModel
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 FRICTION_ANGLE = math.radians(36.0)
@@ -73,7 +73,7 @@ def test_blade_in_plough_satisfies_the_lumped_balance_with_reece_force():
     downward = passive * math.cos(rake + WALL_FRICTION)
     assert steady.soil_force_static == pytest.approx(horizontal, rel=2e-3)
     assert steady.share_vertical_force == pytest.approx(downward, rel=2e-3)
-    weight = PloughModel.from_scenario(scenario).geometry.total_submerged_weight
+    weight = build_plough_model(scenario).geometry.total_submerged_weight
     mu = deck.plough.skids.friction_coefficient
     assert deck.plough.heel.friction_coefficient == mu
     lumped = horizontal + mu * (weight + downward)
@@ -84,7 +84,7 @@ def test_blade_in_plough_satisfies_the_lumped_balance_with_reece_force():
 def test_wedge_line_of_action_reaches_the_moment_balance():
     """The centre of pressure sits at D/3 on the face for a blade: the body pitch agrees."""
     scenario = blade_scenario()
-    model = PloughModel.from_scenario(scenario).heel_and_share.soil
+    model = build_plough_model(scenario).heel_and_share.soil
     depth = scenario.deck.control.target_depth
     along, height = model.resistance(depth, 0.08).centre_of_pressure
     rake = scenario.deck.plough.share.penetration_angle
@@ -120,8 +120,8 @@ def test_two_identical_layers_equal_the_uniform_soil():
         {"soil.profile": {"layers": [{"top": 0.0, "bottom": 0.7, **sand}, {"top": 0.7, **sand}]}}
     )
     single = uniform.with_changes({"soil.profile": {"layers": [{"top": 0.0, **sand}]}})
-    first = PloughModel.from_scenario(layered).heel_and_share.soil.resistance(1.8, 0.08)
-    second = PloughModel.from_scenario(single).heel_and_share.soil.resistance(1.8, 0.08)
+    first = build_plough_model(layered).heel_and_share.soil.resistance(1.8, 0.08)
+    second = build_plough_model(single).heel_and_share.soil.resistance(1.8, 0.08)
     assert first.static == pytest.approx(second.static, rel=1e-6)
     assert first.vertical == pytest.approx(second.vertical, rel=1e-6)
 
@@ -183,7 +183,7 @@ def test_rate_term_acts_on_the_sand_share_of_the_cut_only():
     """Sand over clay: the dilatant suction scales with the sand thickness over the depth."""
     scenario = ploughsim.load_scenario(EXAMPLES / "layered_sand_over_clay.toml")
     soil = scenario.deck.soil
-    model = PloughModel.from_scenario(scenario).heel_and_share.soil
+    model = build_plough_model(scenario).heel_and_share.soil
     depth, speed = 1.8, 300.0 / 3600.0
     water_unit_weight = 1025.0 * 9.80665
     darcy = soil.rate_coefficient * water_unit_weight * speed / soil.permeability * depth**3

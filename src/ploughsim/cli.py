@@ -67,9 +67,9 @@ def _run(arguments) -> int:
 
     try:
         scenario = load_scenario(arguments.deck)
-        from ploughsim.model.assembly import PloughModel
+        from ploughsim.build import build_plough_model
 
-        PloughModel.from_scenario(scenario)  # geometric checks before anything runs
+        build_plough_model(scenario)  # geometric checks before anything runs
     except DeckError as error:
         print(error, file=sys.stderr)
         return EXIT_DECK_ERROR
@@ -162,9 +162,9 @@ def _report(arguments) -> int:
 
 
 def _check(arguments) -> int:
+    from ploughsim.build import build_plough_model
     from ploughsim.deck.loader import DeckError, load_scenario
     from ploughsim.depth_range import steady_failure_message
-    from ploughsim.model.assembly import PloughModel
     from ploughsim.model.slope_check import slope_warnings
     from ploughsim.preconditions import CheckTimeout, check_run_preconditions, time_limit
     from ploughsim.steady import SteadyStateError
@@ -178,7 +178,7 @@ def _check(arguments) -> int:
         print(error, file=sys.stderr)
         return EXIT_DECK_ERROR
     except SteadyStateError as error:  # run would refuse it: so does check
-        for message in slope_warnings(PloughModel.from_scenario(scenario), 0.0):
+        for message in slope_warnings(build_plough_model(scenario), 0.0):
             print(f"warning: {message}")  # they may say why
         print(steady_failure_message(scenario, error), file=sys.stderr)
         return EXIT_DECK_ERROR
@@ -192,9 +192,9 @@ def _check(arguments) -> int:
 
 
 def _geometry(arguments) -> int:
+    from ploughsim.build.share import share_geometry_from_deck
     from ploughsim.deck.loader import DeckError, load_scenario
     from ploughsim.share.export import write_geometry_outputs
-    from ploughsim.share.from_deck import share_geometry_from_deck
 
     try:
         scenario = load_scenario(arguments.deck)

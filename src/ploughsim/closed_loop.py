@@ -58,14 +58,14 @@ class ClosedLoop:
         deck = scenario.deck
         self.engine = engine
         self.geometry = geometry = model.geometry
-        self.time_step = deck.solver.time_step
-        self.speed = deck.vessel.speed
+        self.time_step = model.solver.time_step
+        self.speed = model.speed
         self.route = Route(np.asarray(deck.route.waypoints, float))
         self.actuator_work = 0.0
         self.signals = {
             "estimated_share_depth": float(steady.share_depth),
             "depth_cylinder_command": float(steady.depth_cylinder_command),
-            "steering_angle_command": float(deck.control.steering_angle),
+            "steering_angle_command": float(model.control.steering_angle),
         }
         wheelbase = skid_to_share_distance(geometry)
 
@@ -78,7 +78,7 @@ class ClosedLoop:
             if integral is None:
                 integral = (1.0 + depth.proportional_gain) ** 2 / (4.0 * lag)
             parameters = DepthControllerParameters(
-                target_depth=deck.control.target_depth,
+                target_depth=model.control.target_depth,
                 minimum_length=skids.cylinder_minimum_length,
                 maximum_length=skids.cylinder_maximum_length,
                 maximum_rate=depth.maximum_rate,
@@ -148,7 +148,7 @@ class ClosedLoop:
             )
             parameters = dataclasses.replace(parameters, integral_gain=steering.integral_gain)
             self.steering_controller = SteeringController(parameters)
-            self.steering_controller.reset(angle=deck.control.steering_angle)
+            self.steering_controller.reset(angle=model.control.steering_angle)
             self.position_sensor = _sensor(steering.position_sensor, steering.seed)
             self.heading_sensor = _sensor(steering.heading_sensor, steering.seed + 1)
 

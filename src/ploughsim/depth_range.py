@@ -11,9 +11,9 @@ range calls reachable solves, and the run starts from it.
 
 from __future__ import annotations
 
+from ploughsim.build.geometry import build_mechanism_geometry
 from ploughsim.deck.loader import DeckError, Scenario
 from ploughsim.model.assembly import linkage_depth_range
-from ploughsim.model.geometry import MechanismGeometry
 from ploughsim.steady import SteadyStateError, steady_state
 
 #: Resolution of the reported depth limits [m].
@@ -47,7 +47,7 @@ def solved_depth_range(scenario: Scenario) -> tuple[float, float] | None:
     linkage's range is tried, then a few others).
     """
     shallow, deep = linkage_depth_range(
-        MechanismGeometry.from_deck(scenario.deck), scenario.deck.plough.skids
+        build_mechanism_geometry(scenario.deck), scenario.deck.plough.skids
     )
     deep = min(deep, scenario.deck.plough.share.height * 0.999)
     for fraction in (0.5, 0.3, 0.7, 0.15, 0.85):

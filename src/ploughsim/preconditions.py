@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ploughsim.build import build_plough_model
 from ploughsim.deck.loader import Scenario
 from ploughsim.model.assembly import PloughModel
 from ploughsim.model.slope_check import slope_warnings
@@ -77,18 +78,19 @@ def check_run_preconditions(scenario: Scenario) -> list[str]:
     from ploughsim.simulation import _time_domain_model
     from ploughsim.vessel import VesselTowPoint, bollard_limited_start
 
-    model = PloughModel.from_scenario(scenario)
+    model = build_plough_model(scenario)
     set_speed_steady = steady = steady_state(scenario, model)
+    run_scenario = scenario  # the scenario the model is built from
     limited = bollard_limited_start(scenario, steady)
     if limited is not None:
         at_speed, steady = limited
-        model = PloughModel.from_scenario(at_speed)
+        model, run_scenario = build_plough_model(at_speed), at_speed
     vessel = VesselTowPoint.from_scenario(
-        scenario, steady.vessel_position, initial_speed=model.scenario.deck.vessel.speed
+        scenario, steady.vessel_position, initial_speed=model.speed
     )
     deck = scenario.deck
     if deck.towline.kind != "dynamic" or deck.towline.moordyn_output is None:
-        line = _time_domain_model(model, steady, vessel).towline
+        line = _time_domain_model(run_scenario, model, steady, vessel).towline
         if isinstance(line, CoupledDynamicTowline):
             line.close()
     warnings = slope_warnings(model, float(steady.coordinates[0]))

@@ -273,10 +273,10 @@ def assemble_dataset(variables: dict[str, tuple], term_names: list[str], attrs: 
 
 def scenario_seabed_heights(scenario, x: np.ndarray) -> np.ndarray:
     """Seabed elevation on the route centre line at the stations x [m]."""
-    from ploughsim.model.seabed import Seabed
+    from ploughsim.build.terrain import build_seabed
 
     base_directory = None if scenario.source is None else scenario.source.parent
-    seabed = Seabed.from_deck(scenario.deck.seabed, base_directory)
+    seabed = build_seabed(scenario.deck.seabed, base_directory)
     return np.array([float(seabed.height(float(value), 0.0)) for value in x])
 
 

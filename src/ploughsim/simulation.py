@@ -16,6 +16,7 @@ import os
 import numpy as np
 from tqdm.auto import tqdm
 
+from ploughsim.build.plough_model import build_plough_model, record_interval
 from ploughsim.closed_loop import ClosedLoop
 from ploughsim.deck.loader import Scenario
 from ploughsim.engine.exudyn_adapter import EngineSettings, EngineState, ExudynPlough
@@ -35,6 +36,8 @@ from ploughsim.results import Results
 from ploughsim.steady import SteadyState, steady_state
 from ploughsim.vessel import VesselTowPoint, bollard_limited_start
 
+__all__ = ["Recorder", "record_interval", "simulate"]
+
 #: Pitch or roll beyond which the plough is taken to have overturned [rad].
 OVERTURN_ANGLE = math.radians(45.0)
 #: A winch render or bollard-pull limit that returns within this time is the same episode
@@ -44,13 +47,6 @@ EPISODE_GAP = 30.0
 RUNAWAY_SPEED_FACTOR = 10.0
 #: ``termination`` of a run stopped by a signal (Ctrl-C, SIGTERM) or a stop request.
 INTERRUPTED = "interrupted"
-
-
-def record_interval(deck) -> int:
-    """Steps between two kept rows: ``output.record_period`` over the time step, or
-    ``solver.record_every`` (the older setting) when that is coarser; at least 1."""
-    period_steps = round(deck.output.record_period / deck.solver.time_step)
-    return max(1, deck.solver.record_every, period_steps)
 
 
 class Recorder:
@@ -76,7 +72,7 @@ class Recorder:
     ):
         self.model, self.engine, self.trench, self.progress = model, engine, trench, progress
         self.closed_loop, self.vessel, self.winch = closed_loop, vessel, winch
-        self.record_every = record_interval(model.scenario.deck)
+        self.record_every = model.solver.record_interval
         self.stream = stream
         self.stop = stop
         # A straight elastic line's strain energy is in the audit, so the work put in is
@@ -307,7 +303,7 @@ class Recorder:
     def _towline_length(self) -> float:
         towline = self.model.towline
         length = getattr(towline, "unstretched_length", None)  # a table has no length
-        return float(length if length is not None else self.model.scenario.deck.towline.length)
+        return float(length if length is not None else self.model.towline_settings.length)
 
     def _update_vessel_and_winch(self, time, distance, force_on_vessel, parts) -> None:
         """Vessel speed and winch length for the coming step, from this step's tension."""
@@ -351,7 +347,7 @@ HEAVE_TABLE_MARGIN = (0.01, 0.5)
 
 
 def _time_domain_model(
-    model: PloughModel, steady: SteadyState, vessel: VesselTowPoint
+    scenario: Scenario, model: PloughModel, steady: SteadyState, vessel: VesselTowPoint
 ) -> PloughModel:
     """The towline of the time domain: MoorDyn for a dynamic line, else a fast law.
 
@@ -359,11 +355,11 @@ def _time_domain_model(
     vertical span in still water, a family of levels over the heave when the tow point
     heaves; a dynamic line is settled between the steady vessel and bridle positions.
     """
-    deck = model.scenario.deck
+    deck = scenario.deck
     if deck.towline.kind == "dynamic":
         output = deck.towline.moordyn_output
-        if output is not None and model.scenario.source is not None:
-            output = model.scenario.source.parent / output
+        if output is not None and scenario.source is not None:
+            output = scenario.source.parent / output
         route = np.asarray(deck.vessel.route or [(0.0, 0.0)], float)
         seafloor = run_seafloor(
             model.seabed.height,
@@ -421,13 +417,14 @@ def simulate(
         If a chunk of results could not be written to ``stream_to`` (the run stops).
     """
     deck = scenario.deck
-    model = PloughModel.from_scenario(scenario)
+    model = build_plough_model(scenario)
     steady = steady_state(scenario, model)
     start_events, set_speed_steady = [], steady
+    run_scenario = scenario  # the scenario the model is built from
     limited = bollard_limited_start(scenario, steady)
     if limited is not None:  # the vessel cannot keep its speed: start where it settles
         at_speed, steady = limited
-        model = PloughModel.from_scenario(at_speed)
+        model, run_scenario = build_plough_model(at_speed), at_speed
         start_events.append(
             {
                 "kind": "bollard_pull_limit",
@@ -439,14 +436,14 @@ def simulate(
             }
         )
     vessel = VesselTowPoint.from_scenario(
-        scenario, steady.vessel_position, initial_speed=model.scenario.deck.vessel.speed
+        scenario, steady.vessel_position, initial_speed=model.speed
     )
-    run_model = _time_domain_model(model, steady, vessel)
+    run_model = _time_domain_model(run_scenario, model, steady, vessel)
     settings = EngineSettings(
-        deck.solver.time_step,
-        deck.solver.duration,
-        deck.solver.spectral_radius,
-        deck.solver.newton_absolute_tolerance,
+        model.solver.time_step,
+        model.solver.duration,
+        model.solver.spectral_radius,
+        model.solver.newton_absolute_tolerance,
     )
     tip = steady.coordinates[:3]
     # behind the start the trench continues the steady state's floor (steady_floor)
@@ -463,7 +460,7 @@ def simulate(
         settings,
         vessel_motion=vessel.motion,
     )
-    closed_loop = ClosedLoop(model.scenario, run_model, steady, engine)
+    closed_loop = ClosedLoop(run_scenario, run_model, steady, engine)
     steps = int(round(settings.duration / settings.time_step))
     bar = tqdm(total=steps, unit="step", desc="simulating", disable=not progress, leave=False)
     stream = RunStream(scenario, settings, trench, stream_to)

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from ploughsim.build.plough_model import build_plough_model
 from ploughsim.deck.loader import Scenario
 from ploughsim.model.assembly import PloughModel
 from ploughsim.model.geometry import (
@@ -151,19 +152,18 @@ def _initial_guess(model: PloughModel, vessel: np.ndarray) -> np.ndarray:
     Every penalty law has a kink at first contact; starting with each contact already
     compressed by about its share of the weight keeps Newton on the smooth side.
     """
-    deck = model.scenario.deck
-    depth = deck.control.target_depth
+    depth = model.control.target_depth
     weight = model.geometry.total_submerged_weight
-    skids, heel = deck.plough.skids, deck.plough.heel
+    skids = model.skids
     shoe_sinkage = weight / 3.0 / skids.contact_stiffness
-    heel_sinkage = weight / 3.0 / heel.contact_stiffness
-    resistance = model.heel_and_share.soil.resistance(depth, deck.vessel.speed)
+    heel_sinkage = weight / 3.0 / model.heel_contact_stiffness
+    resistance = model.heel_and_share.soil.resistance(depth, model.speed)
     tow_estimate = skids.friction_coefficient * weight + resistance.forward
-    length = deck.towline.length
+    length = model.towline_settings.length
     if hasattr(model.towline, "stiffness"):
         length += tow_estimate / model.towline.stiffness
     q = np.zeros(COORDINATE_COUNT)
-    q[6] = deck.control.steering_angle
+    q[6] = model.control.steering_angle
     geometry = model.geometry
     # Place the plough, then move it back to the towline's layback and place it again
     # there: on a sloping bed the heights at the final position are what count.
@@ -171,7 +171,7 @@ def _initial_guess(model: PloughModel, vessel: np.ndarray) -> np.ndarray:
         slope = model.seabed.gradient(float(q[0]), 0.0)[0]
         q[2] = model.seabed.height(float(q[0]), 0.0) - depth
         # bed-parallel, and nose up a little more to sink the heel
-        q[4] = np.arctan(slope) + heel_sinkage / deck.plough.share.base_length
+        q[4] = np.arctan(slope) + heel_sinkage / model.share_base_length
         for side in range(2):
 
             def with_arm_angle(angle: float, side: int = side) -> np.ndarray:
@@ -207,8 +207,7 @@ def vessel_start(model: PloughModel) -> np.ndarray:
     Offshore the height is above the datum z = 0 (the sea surface is level whatever the
     bed does); onshore the winch stands on the ground, so it is above the ground there.
     """
-    deck = model.scenario.deck
-    x = float(deck.towline.length)
+    x = float(model.towline_settings.length)
     height = model.vessel_tow_point_height
     if not model.seabed.submerged:
         height += float(model.seabed.height(x, 0.0))
@@ -312,7 +311,7 @@ def _start_failure(model: PloughModel, start, vessel, error: ValueError) -> Stea
     bridle = configuration(model.geometry, start[:9]).body.point(model.geometry.tow_point)
     if isinstance(model.towline, CatenaryTowline) and vessel[2] < bridle[2]:
         return SteadyStateError(
-            f"vessel.tow_point_height: a {model.scenario.deck.towline.kind} towline needs the "
+            f"vessel.tow_point_height: a {model.towline_settings.kind} towline needs the "
             f"vessel's tow point at or above the plough's bridle (z = {bridle[2]:.2f} m at "
             f"the start); it is at z = {vessel[2]:.2f} m"
         )
@@ -327,12 +326,11 @@ def steady_state(scenario: Scenario, model: PloughModel | None = None) -> Steady
     SteadyStateError
         If the equilibrium cannot be found (for example the plough cannot stay on its skids).
     """
-    model = model or PloughModel.from_scenario(scenario)
-    deck = scenario.deck
-    speed = deck.vessel.speed
+    model = model or build_plough_model(scenario)  # the model's values count, not the deck's
+    speed = model.speed
     vessel = vessel_start(model)
     motions = _motions(speed)
-    target = deck.control.target_depth
+    target = model.control.target_depth
     weight = model.geometry.total_submerged_weight
     # forces, then moments about a few metres (x 10), then the arms' and shoes' moments
     scale = np.array([weight] * 3 + [weight * 10.0] * 4 + [weight] * 4)
@@ -377,7 +375,7 @@ def steady_state(scenario: Scenario, model: PloughModel | None = None) -> Steady
     loads, config = loads_at(unknowns)
     if min(loads.parts["skid_normal_force"]) <= 0.0 or loads.parts["heel_normal_force"] <= 0.0:
         raise SteadyStateError("no steady towing on skids and heel: a contact has lifted off")
-    skids = deck.plough.skids
+    skids = model.skids
     if not skids.cylinder_minimum_length <= unknowns[-1] <= skids.cylinder_maximum_length:
         raise SteadyStateError(
             f"the depth cylinders would have to be {unknowns[-1]:.3f} m long, outside their "

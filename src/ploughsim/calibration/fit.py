@@ -36,7 +36,7 @@ Fitted parameters :math:`\theta` by soil model (names as in the deck):
     (:math:`\lambda`).
 
 Any other model needs an explicit list of the soil-section keys to fit (``fit=``); it is
-then fitted through :func:`ploughsim.model.soil.soil_model_from_deck` like the two above.
+then fitted through :func:`ploughsim.build.soil.soil_model_from_deck` like the two above.
 
 Assumptions
 -----------
@@ -74,11 +74,11 @@ import numpy as np
 from pydantic import ValidationError
 from scipy import optimize, stats
 
+from ploughsim.build.geometry import build_mechanism_geometry
+from ploughsim.build.soil import soil_model_from_deck
 from ploughsim.calibration.tow_log import TowLog, TowLogError
 from ploughsim.deck.loader import Scenario
 from ploughsim.deck.quantities import AngleRange
-from ploughsim.model.geometry import MechanismGeometry
-from ploughsim.model.soil import soil_model_from_deck
 from ploughsim.version import __version__
 
 #: Name of the effective skid/heel friction coefficient among the fitted parameters.
@@ -146,7 +146,7 @@ def submerged_weight(scenario: Scenario) -> float:
     the same number the multibody and steady models use
     (:attr:`~ploughsim.model.geometry.MechanismGeometry.total_submerged_weight`).
     """
-    return float(MechanismGeometry.from_deck(scenario.deck).total_submerged_weight)
+    return float(build_mechanism_geometry(scenario.deck).total_submerged_weight)
 
 
 def _canonical(name: str) -> str:
@@ -525,7 +525,7 @@ def _resolve(
         if model not in DEFAULT_PARAMETERS:
             notes.append(
                 f"soil model {model!r} has no default parameter set; fitted {', '.join(names)} "
-                "as asked, through ploughsim.model.soil.soil_model_from_deck"
+                "as asked, through ploughsim.build.soil.soil_model_from_deck"
             )
 
     if model in ("sand_cathie_wintgens", "wedge_mechanics") and deck.seabed.water_depth <= 0.0:

@@ -54,26 +54,12 @@ file referred to the sea surface.
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Annotated, Literal
 
-import numpy as np
 from pydantic import BeforeValidator, Field, ValidationInfo, field_validator
 
 from ploughsim.deck.quantities import Density, angle, quantity
 from ploughsim.deck.section import Section
-from ploughsim.terrain import (
-    CompositeTerrain,
-    GriddedBathymetry,
-    HeightField,
-    Plane,
-    Ridge,
-    SandwaveTrain,
-    Step,
-    Trough,
-    read_bathymetry_netcdf,
-    read_bathymetry_xyz,
-)
 from ploughsim.units import to_si
 
 #: Deepest water accepted [m]: the deepest ocean (Challenger Deep, about 10.9 km).
@@ -99,7 +85,7 @@ Distance = quantity("length")
 
 
 class SandwaveSection(_Section):
-    """``[[seabed.sandwaves]]``: one train of sandwaves (:class:`SandwaveTrain`)."""
+    """``[[seabed.sandwaves]]``: one train of sandwaves (a terrain ``SandwaveTrain``)."""
 
     wavelength: quantity("length", gt=0.0, le=10_000.0) = Field(  # type: ignore[valid-type]
         description="crest-to-crest distance, > 0 m and up to 10 km [m]"
@@ -142,19 +128,6 @@ class SandwaveSection(_Section):
             raise ValueError(f"must be greater than start ({start:g} m), got {end:g} m")
         return end
 
-    def to_model(self) -> SandwaveTrain:
-        """The model-layer :class:`SandwaveTrain`."""
-        return SandwaveTrain(
-            self.wavelength,
-            self.height,
-            self.asymmetry,
-            self.crest_heading,
-            self.phase,
-            self.start,
-            self.end,
-            self.taper,
-        )
-
 
 class FeatureSection(_Section):
     """``[[seabed.features]]``: a step, ridge or trough across the bed."""
@@ -180,14 +153,9 @@ class FeatureSection(_Section):
             raise ValueError(f"must be greater than 0 m for a {kind} ({what}), got {height:g} m")
         return height
 
-    def to_model(self) -> HeightField:
-        """The model-layer :class:`Step`, :class:`Ridge` or :class:`Trough`."""
-        field_type = {"step": Step, "ridge": Ridge, "trough": Trough}[self.kind]
-        return field_type(self.position, self.height, self.width, self.heading)
-
 
 class BathymetrySection(_Section):
-    """``[seabed.bathymetry]``: a gridded bed read from a file (:class:`GriddedBathymetry`)."""
+    """``[seabed.bathymetry]``: a gridded bed read from a file (``GriddedBathymetry``)."""
 
     file: str = Field(description="NetCDF (.nc) or x,y,z text (.csv, .xyz), relative to the deck")
     variable: str | None = Field(default=None, description="NetCDF variable to read")
@@ -222,31 +190,6 @@ class BathymetrySection(_Section):
             raise ValueError("only for scattered points (.csv, .xyz); a NetCDF file is gridded")
         return spacing
 
-    def to_model(self, base_directory: str | Path, key: str) -> GriddedBathymetry:
-        """Read the file and shift it to the deck's origin and datum."""
-        path = Path(self.file)
-        if not path.is_absolute():
-            path = Path(base_directory) / path
-        try:
-            if path.suffix.lower() == ".nc":
-                grid = read_bathymetry_netcdf(path, self.variable)
-            else:
-                grid = read_bathymetry_xyz(path, self.spacing)
-        except FileNotFoundError:
-            raise ValueError(f"{key}.file: no such file: {path}") from None
-        except (OSError, ValueError, KeyError) as error:
-            raise ValueError(f"{key}.file: cannot read {path.name}: {error}") from None
-        extreme = float(np.max(np.abs(grid.elevation + self.elevation_offset)))
-        if extreme > MAXIMUM_ELEVATION:
-            raise ValueError(
-                f"{key}.file: elevations (with elevation_offset) must be within "
-                f"+/- {MAXIMUM_ELEVATION:g} m; {path.name} reaches {extreme:.3g} m"
-            )
-        x_origin, y_origin = self.origin
-        return GriddedBathymetry(
-            grid.x - x_origin, grid.y - y_origin, grid.elevation + self.elevation_offset
-        )
-
 
 class SeabedSection(_Section):
     """``[seabed]``: water above the bed, and the bed as a sum of height fields."""
@@ -274,34 +217,3 @@ class SeabedSection(_Section):
         if info.data.get("kind") == "flat" and slope != 0.0:
             raise ValueError("must be 0 for kind = 'flat' (use kind = 'slope', or leave kind out)")
         return slope
-
-
-def build_terrain(section: SeabedSection, base_directory: str | Path) -> CompositeTerrain:
-    """Convert a validated ``[seabed]`` section into the model-layer terrain.
-
-    Parameters
-    ----------
-    section : SeabedSection
-        The validated section.
-    base_directory : str or Path
-        Folder of the deck; a relative bathymetry file is taken from it.
-
-    Returns
-    -------
-    CompositeTerrain
-        Plane (only if a slope is non-zero), sandwave trains, features and bathymetry,
-        in that order, with the section's water depth.
-
-    Raises
-    ------
-    ValueError
-        ``"seabed.bathymetry.file: ..."`` if the file is missing or unreadable.
-    """
-    components: list[HeightField] = []
-    if section.longitudinal_slope != 0.0 or section.transverse_slope != 0.0:
-        components.append(Plane(section.longitudinal_slope, section.transverse_slope))
-    components.extend(train.to_model() for train in section.sandwaves)
-    components.extend(feature.to_model() for feature in section.features)
-    if section.bathymetry is not None:
-        components.append(section.bathymetry.to_model(base_directory, "seabed.bathymetry"))
-    return CompositeTerrain(tuple(components), section.water_depth)

@@ -1,4 +1,6 @@
-"""The seabed the plough runs on: the deck's terrain with its water depth.
+"""The seabed the plough runs on: a terrain with its water depth.
+
+Built from the deck by :func:`ploughsim.build.terrain.build_seabed`.
 
 The height field and its normal come from :mod:`ploughsim.terrain` (planes, sandwave
 trains, steps, ridges, troughs, gridded bathymetry, and sums of these); skid and heel
@@ -7,10 +9,6 @@ contacts, the share depth and the trench all use the local height and normal.
 
 from __future__ import annotations
 
-from pathlib import Path
-
-from ploughsim.deck.loader import DeckError
-from ploughsim.deck.seabed_schema import SeabedSection, build_terrain
 from ploughsim.terrain import CompositeTerrain
 
 
@@ -29,17 +27,6 @@ class Seabed:
         self.height = terrain.height
         self.normal = terrain.normal
         self.gradient = terrain.gradient
-
-    @classmethod
-    def from_deck(cls, deck: SeabedSection, base_directory: Path | None = None) -> Seabed:
-        """The deck's seabed; a bathymetry file is read relative to ``base_directory``."""
-        try:
-            return cls(build_terrain(deck, base_directory or Path.cwd()))
-        except ValueError as error:  # the message names the key (seabed.bathymetry.file)
-            key, _, message = str(error).partition(": ")
-            if not key.startswith("seabed"):
-                key, message = "seabed", str(error)
-            raise DeckError([(key, message)]) from None
 
     @property
     def water_depth(self) -> float:

@@ -14,8 +14,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 
 def slope_warnings(model, start_x: float = 0.0, tow_force: float = 0.0) -> list[str]:
     """Messages for slopes on the run's path beyond the plough's limits (empty if none).
@@ -27,18 +25,17 @@ def slope_warnings(model, start_x: float = 0.0, tow_force: float = 0.0) -> list[
     """
     from ploughsim.terrain import slope_limits
 
-    deck = model.scenario.deck
     geometry = model.geometry
     shoe = geometry.pivot + geometry.hinges[0] + geometry.shoe_centres[0]
     track = 2.0 * float(shoe[1])
     weight = geometry.total_submerged_weight
-    body_cg = np.asarray(deck.plough.body.centre_of_gravity, float)
+    body_cg = geometry.body.centre_of_gravity
     # the body dominates; the skid contact plane is the bed, D above the tip
-    cg_height = float(body_cg[2]) - deck.control.target_depth
+    cg_height = float(body_cg[2]) - model.control.target_depth
     limits = slope_limits(
-        weight, deck.plough.skids.friction_coefficient, track, max(cg_height, 1e-3), tow_force
+        weight, model.skids.friction_coefficient, track, max(cg_height, 1e-3), tow_force
     )
-    travel = deck.vessel.speed * deck.solver.duration
+    travel = model.speed * model.solver.duration
     x_range = (start_x, start_x + float(shoe[0]) + travel)
     terrain = model.seabed.terrain
     try:

@@ -35,10 +35,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Protocol
-
-from ploughsim.deck.schema import ClayUndrained, SandCathieWintgens, Share, WedgeMechanics
 
 #: Unit weight of sea water [N/m3] (1025 kg/m3 x 9.80665 m/s2).
 WATER_UNIT_WEIGHT = 1025.0 * 9.80665
@@ -180,44 +177,3 @@ class SoilModel(Protocol):
         ``distance`` along the route [m] matters only to soils that vary along it.
         """
         ...
-
-
-def soil_model_from_deck(
-    soil: SandCathieWintgens | ClayUndrained | WedgeMechanics,
-    water_depth: float,
-    share: Share | None = None,
-    base_directory: Path | None = None,
-) -> SoilModel:
-    """Instantiate the named soil model with the environment it works in.
-
-    The wedge-mechanics model also needs the share (its surface is integrated) and the
-    deck's folder (a soil profile may name CPT files relative to it).
-    """
-    if isinstance(soil, WedgeMechanics):
-        if share is None:
-            raise ValueError("the wedge_mechanics soil model needs the plough's share")
-        # imported here: the wedge model builds on this module's ShareResistance
-        from ploughsim.soil.from_deck import wedge_model_from_deck
-
-        return wedge_model_from_deck(soil, share, water_depth, base_directory)
-    submerged = water_depth > 0.0
-    unit_weight = soil.submerged_unit_weight if submerged else soil.dry_unit_weight
-    if isinstance(soil, SandCathieWintgens):
-        return SandCathieWintgensModel(
-            unit_weight=unit_weight,
-            static_coefficient=soil.static_coefficient,
-            rate_coefficient=soil.rate_coefficient,
-            cavitation_coefficient=soil.cavitation_coefficient,
-            permeability=soil.permeability,
-            water_depth=water_depth,
-            vertical_force_ratio=soil.vertical_force_ratio,
-            lateral_resistance_ratio=soil.lateral_resistance_ratio,
-        )
-    return ClayUndrainedModel(
-        undrained_shear_strength=soil.undrained_shear_strength,
-        clay_coefficient=soil.clay_coefficient,
-        rate_factor_per_log_cycle=soil.rate_factor_per_log_cycle,
-        reference_velocity=soil.reference_velocity,
-        vertical_force_ratio=soil.vertical_force_ratio,
-        lateral_resistance_ratio=soil.lateral_resistance_ratio,
-    )

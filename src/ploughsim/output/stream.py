@@ -199,7 +199,7 @@ class RunStream:
     """
 
     def __init__(self, scenario, settings, trench, path=None, chunk_rows: int | None = None):
-        from ploughsim.model.seabed import Seabed
+        from ploughsim.build.terrain import build_seabed
 
         self.scenario, self.settings, self.trench = scenario, settings, trench
         self.sink = MemorySink() if path is None else NetcdfSink(path)
@@ -212,9 +212,7 @@ class RunStream:
         self._stations_stored = 0
         self._last_flush = clock.monotonic()
         source = scenario.source
-        self._seabed = Seabed.from_deck(
-            scenario.deck.seabed, None if source is None else source.parent
-        )
+        self._seabed = build_seabed(scenario.deck.seabed, None if source is None else source.parent)
 
     def append(self, row: dict) -> None:
         """Take one recorded row; write a chunk when one is full or due."""

@@ -28,6 +28,7 @@ import numpy as np
 import plotly.graph_objects as go
 import xarray as xr
 
+from ploughsim.build.geometry import build_mechanism_geometry
 from ploughsim.model.geometry import (
     Configuration,
     MechanismGeometry,
@@ -138,13 +139,13 @@ def _towlines(dataset: xr.Dataset, geometry, frames, configs) -> list[np.ndarray
 
 def _seabed_height(dataset: xr.Dataset, deck):
     """``height(x, y)`` on arrays: the deck's seabed, else the recorded profile across."""
+    from ploughsim.build.terrain import build_seabed
     from ploughsim.deck.loader import DeckError
-    from ploughsim.model.seabed import Seabed
 
     source = str(dataset.attrs.get("deck_source", ""))
     base_directory = Path(source).parent if source else None
     try:
-        seabed = Seabed.from_deck(deck.seabed, base_directory)
+        seabed = build_seabed(deck.seabed, base_directory)
         return lambda x, y: np.asarray(seabed.height(x, y), float), "deck"
     except (DeckError, OSError, ValueError):
         # A bathymetry file that moved: the bed under the route, level across it.
@@ -235,7 +236,7 @@ def build_replay(
     deck = record.deck
     if deck is None or "position" not in dataset or dataset["time"].size < 2:
         return None
-    geometry = MechanismGeometry.from_deck(deck)
+    geometry = build_mechanism_geometry(deck)
     frames = uniform_indices(dataset["time"].size, REPLAY_FRAMES)
     configs = _configurations(dataset, deck, geometry, frames)
     solids = plough_solids(deck, geometry)

@@ -92,8 +92,8 @@ def bar(start, end, width: float, thickness: float) -> np.ndarray:
 
 def _share_solid(deck) -> Solid:
     """The share and mouldboards from their design; a plate box if it cannot be meshed."""
+    from ploughsim.build.share import share_design_from_deck
     from ploughsim.deck.loader import DeckError
-    from ploughsim.share.from_deck import share_design_from_deck
     from ploughsim.share.geometry import ShareGeometry, ShareGeometryError
 
     share = deck.plough.share

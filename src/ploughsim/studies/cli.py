@@ -248,13 +248,13 @@ def _given(**values) -> dict:
 
 
 def _run_study(arguments, name: str, study, options: dict) -> int:
+    from ploughsim.build import build_plough_model
     from ploughsim.deck.loader import DeckError, load_scenario
-    from ploughsim.model.assembly import PloughModel
     from ploughsim.studies.sweep import SweepStoreError
 
     try:
         scenario = load_scenario(arguments.deck)
-        PloughModel.from_scenario(scenario)  # geometric checks before anything runs
+        build_plough_model(scenario)  # geometric checks before anything runs
         sweep_options = _sweep_options(arguments, scenario, name)
         dataset = study(scenario, **sweep_options, **options)
     except SweepStoreError as error:

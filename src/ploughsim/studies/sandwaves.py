@@ -72,9 +72,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ploughsim.build import build_plough_model
 from ploughsim.control.steering import skid_to_share_distance
 from ploughsim.deck.loader import Scenario, validate_raw
-from ploughsim.model.assembly import PloughModel
 from ploughsim.simulation import simulate
 from ploughsim.steady import steady_state
 from ploughsim.studies import plots
@@ -301,10 +301,10 @@ def sandwave_study(
             f"{settling_lengths!r}"
         )
     base = scenario if speed is None else scenario.with_changes({"vessel.speed": speed})
-    model = PloughModel.from_scenario(base)
+    model = build_plough_model(base)
     plough_length = skid_to_share_distance(model.geometry)
     if heights is None:
-        depth = base.deck.control.target_depth
+        depth = model.control.target_depth
         heights = [round(fraction * depth, 12) for fraction in DEFAULT_HEIGHT_FRACTIONS]
     if any(h <= 0.0 for h in heights) or any(r <= 0.0 for r in wavelength_ratios):
         raise ValueError("wave heights and wavelength ratios must be > 0")

@@ -50,9 +50,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ploughsim.build import build_plough_model
 from ploughsim.control.steering import skid_to_share_distance
 from ploughsim.deck.loader import Scenario, validate_raw
-from ploughsim.model.assembly import PloughModel
 from ploughsim.results import SIDES
 from ploughsim.simulation import simulate
 from ploughsim.steady import steady_state
@@ -222,7 +222,7 @@ def slopes_study(
     settings: dict = {"time_domain": bool(time_domain)}
     if time_domain:
         if run_length is None:
-            model = PloughModel.from_scenario(base)
+            model = build_plough_model(base)
             run_length = DEFAULT_RUN_LENGTHS * skid_to_share_distance(model.geometry)
         if not run_length > 0.0:
             raise ValueError(f"run_length must be > 0 m, got {run_length!r}")

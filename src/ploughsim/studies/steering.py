@@ -63,9 +63,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ploughsim.build import build_plough_model
 from ploughsim.control.steering import skid_to_share_distance
 from ploughsim.deck.loader import Scenario, validate_raw
-from ploughsim.model.assembly import PloughModel
 from ploughsim.results import SIDES
 from ploughsim.simulation import simulate
 from ploughsim.studies import plots
@@ -266,7 +266,7 @@ def steering_study(
         ``status``, ``failure_reason`` and ``wall_time``.
     """
     base = scenario if speed is None else scenario.with_changes({"vessel.speed": speed})
-    model = PloughModel.from_scenario(base)
+    model = build_plough_model(base)
     if run_length is None:
         run_length = DEFAULT_RUN_LENGTHS * skid_to_share_distance(model.geometry)
     if not run_length > 0.0:

@@ -1,6 +1,6 @@
 """Build the wedge-mechanics share model from the deck: share surface, soil and water.
 
-The share surface comes from ``plough.share`` (:mod:`ploughsim.share.from_deck`); the
+The share surface comes from ``plough.share`` (:mod:`ploughsim.build.share`); the
 soil is either the uniform values of the ``soil`` section or its ``profile`` (layers or
 CPT, :mod:`ploughsim.deck.soil_profile_schema`). Uniform soil is one slice from the
 seabed to the cut depth; the unit weight is the buoyant one offshore and the bulk one
@@ -14,10 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ploughsim.deck.loader import DeckError
+from ploughsim.deck.errors import DeckError
 from ploughsim.deck.schema import Share, WedgeMechanics
 from ploughsim.deck.soil_profile_schema import build_profile
-from ploughsim.share.from_deck import share_geometry_from_deck
+from ploughsim.build.share import share_geometry_from_deck
 from ploughsim.share.geometry import ShareGeometry
 from ploughsim.soil.layers import SoilSlice
 from ploughsim.soil.profile import RouteSoilProfile

@@ -7,7 +7,7 @@ height, a folding surface). Both reach the user as a :class:`DeckError` naming t
 
 from __future__ import annotations
 
-from ploughsim.deck.loader import DeckError
+from ploughsim.deck.errors import DeckError
 from ploughsim.deck.schema import Share
 from ploughsim.share.geometry import (
     MouldboardDesign,
