@@ -11,6 +11,16 @@ the run, lines of ``ploughsim check``), not refused: studying such a tow is legi
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
+
+
+def horizontal_pull(steady) -> float:
+    """Horizontal pull of the towline on the vessel in a steady state [N]."""
+    force = np.asarray(steady.loads.parts["tow_force_vessel_vector"], float)
+    return float(math.hypot(force[0], force[1]))
+
 
 def towing_limit_warnings(deck, steady) -> list[str]:
     """Messages for the steady tow against the deck's towing limits (empty if none).
@@ -22,8 +32,6 @@ def towing_limit_warnings(deck, steady) -> list[str]:
     steady
         Its :class:`ploughsim.steady.SteadyState`.
     """
-    from ploughsim.vessel.limited_start import horizontal_pull
-
     messages = []
     vessel_end = float(steady.tow_force_vessel)
     # the same pull that decides where a bollard-limited run starts

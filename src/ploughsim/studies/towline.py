@@ -585,7 +585,7 @@ def write_towline_table(dataset: xr.Dataset, folder: str | Path) -> list[Path]:
     ``failure_reason`` (first line), then the metrics of :data:`CSV_METRICS` present in
     the Dataset, headed ``name [units]``, and ``derived_towline_keys``.
     """
-    from ploughsim.studies.cli import results_table
+    from ploughsim.studies.results_table import results_table
 
     folder = Path(folder)
     names = [name for name in CSV_METRICS if name in dataset]

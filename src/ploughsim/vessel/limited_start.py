@@ -11,20 +11,13 @@ towing solution at speed :math:`V`.
 
 from __future__ import annotations
 
-import math
-
-import numpy as np
 from scipy.optimize import brentq
+
+from ploughsim.model.towing_limits import horizontal_pull
 
 #: Slowest start searched, as a fraction of the set speed [-]: below it the plough is
 #: taken as stopped, and the run starts at the set speed and decelerates.
 SLOWEST_START_FRACTION = 0.05
-
-
-def horizontal_pull(steady) -> float:
-    """Horizontal pull of the towline on the vessel in a steady state [N]."""
-    force = np.asarray(steady.loads.parts["tow_force_vessel_vector"], float)
-    return float(math.hypot(force[0], force[1]))
 
 
 def bollard_limited_start(scenario, steady):

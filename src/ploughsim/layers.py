@@ -1,0 +1,70 @@
+"""The layer order of the package, as data: who may import whom.
+
+Data flows deck -> build -> model -> engine -> co-simulation -> results -> applications.
+For imports that reads: a module may import its own group and any group of a lower layer;
+groups of one layer are independent of each other (the deck and the model never import
+one another). ``tests/test_layers.py`` checks every import in ``src/ploughsim`` against
+this order and for cycles.
+"""
+
+from __future__ import annotations
+
+#: Lowest layer first; each layer is a tuple of groups, each group a tuple of modules or
+#: packages (a package stands for everything in it).
+LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
+    # units and text helpers, the layer order itself
+    (
+        (
+            "ploughsim.version",
+            "ploughsim.quantity_text",
+            "ploughsim.units",
+            "ploughsim.unit_table",
+            "ploughsim.interruption",
+            "ploughsim.layers",
+            "ploughsim.output.atomic",  # crash-safe file writing, used by every writer
+        ),
+    ),
+    # input validation, and the physics that knows no deck (siblings: neither imports the other)
+    (
+        ("ploughsim.deck",),
+        (
+            "ploughsim.model",
+            "ploughsim.soil",
+            "ploughsim.share",
+            "ploughsim.terrain",
+            "ploughsim.control",
+        ),
+    ),
+    # the only code that reads deck sections into model objects
+    (("ploughsim.build",),),
+    # solvers of the model: the multibody engine adapter and the steady solve
+    (("ploughsim.engine", "ploughsim.steady"),),
+    # co-simulation: controllers, vessel, winch and line around the engine; run checks
+    (
+        (
+            "ploughsim.simulation",
+            "ploughsim.closed_loop",
+            "ploughsim.vessel",
+            "ploughsim.preconditions",
+            "ploughsim.depth_range",
+        ),
+    ),
+    (("ploughsim.results",),),
+    (("ploughsim.output",),),
+    (("ploughsim.studies", "ploughsim.calibration"),),
+    (("ploughsim.report",),),
+    (("ploughsim.cli", "ploughsim"),),
+)
+
+#: Imports against the order that are known and not yet removed, with the reason.
+KNOWN_EXCEPTIONS: dict[tuple[str, str], str] = {
+    # the soil-profile section builds its profile in validators (property functions)
+    ("ploughsim.deck.soil_profile_schema", "ploughsim.soil.cpt"): "profile built in the deck",
+    ("ploughsim.deck.soil_profile_schema", "ploughsim.soil.profile"): "profile built in the deck",
+    # the Recorder streams its rows itself; the co-simulation step / record() split is
+    # under way on its own branch (results.py, output/)
+    ("ploughsim.simulation", "ploughsim.output.stream"): "recorder streams rows",
+    ("ploughsim.simulation", "ploughsim.results"): "recorder returns Results",
+    ("ploughsim.results", "ploughsim.output.stream"): "results read back lazily",
+    ("ploughsim.results", "ploughsim.output.writers"): "results write themselves",
+}
