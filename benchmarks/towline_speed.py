@@ -29,7 +29,7 @@ import numpy as np
 
 import ploughsim
 from ploughsim.build import build_plough_model
-from ploughsim.model.coupled_towline import CoupledDynamicTowline
+from ploughsim.engine.coupled_towline import CoupledDynamicTowline
 
 SEGMENTS = (20, 40, 80)
 WIRE = {

@@ -13,7 +13,7 @@ import tempfile
 import numpy as np
 import pytest
 
-from ploughsim.model.dynamic_towline import DynamicTowline
+from ploughsim.engine.moordyn_line import DynamicTowline
 
 DEPTH = 60.0
 STILL = np.zeros(3)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-from ploughsim.layers import KNOWN_EXCEPTIONS, LAYERS
+from ploughsim.layers import ENGINE_LIBRARIES, KNOWN_EXCEPTIONS, LAYERS
 
 PACKAGE = Path(__file__).resolve().parents[1] / "src" / "ploughsim"
 
@@ -19,8 +19,9 @@ def module_name(path: Path) -> str:
 MODULES = {module_name(path): path for path in PACKAGE.rglob("*.py")}
 
 
-def imports_of(name: str) -> set[str]:
-    """Package modules ``name`` imports, at module level or inside functions."""
+def imports_of(name: str, inside: bool = True) -> set[str]:
+    """Modules ``name`` imports, at module level or inside functions: only those of the
+    package when ``inside``, else every top-level name (``exudyn``, ``numpy``...)."""
     path = MODULES[name]
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found = set()
@@ -35,6 +36,8 @@ def imports_of(name: str) -> set[str]:
             for alias in node.names:
                 # "from package import module" imports the module, else the package
                 found.add(f"{base}.{alias.name}" if f"{base}.{alias.name}" in MODULES else base)
+    if not inside:
+        return {module.partition(".")[0] for module in found}
     return {module for module in found if module in MODULES and module != name}
 
 
@@ -114,3 +117,13 @@ def test_known_exceptions_still_exist():
     """A removed exception is taken off the list, so the list says what is left."""
     stale = [f"{a} -> {b}" for a, b in KNOWN_EXCEPTIONS if b not in GRAPH.get(a, set())]
     assert not stale, "no longer imported, remove from KNOWN_EXCEPTIONS:\n" + "\n".join(stale)
+
+
+def test_only_the_engine_layer_imports_an_engine():
+    offending = [
+        f"{name} -> {library}"
+        for name in sorted(MODULES)
+        if not name.startswith("ploughsim.engine")
+        for library in sorted(imports_of(name, inside=False) & set(ENGINE_LIBRARIES))
+    ]
+    assert not offending, "engine imports outside ploughsim.engine:\n" + "\n".join(offending)

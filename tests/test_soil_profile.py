@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from ploughsim.deck.soil_profile_schema import SoilProfileSection, build_profile
+from ploughsim.build.soil_profile import build_profile
+from ploughsim.deck.soil_profile_schema import SoilProfileSection
 from ploughsim.soil.profile import (
     PROPERTY_NAMES,
     BlendedProperty,

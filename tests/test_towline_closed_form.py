@@ -27,7 +27,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq, fsolve
 
-from ploughsim.model.dynamic_towline import DynamicTowline
+from ploughsim.engine.moordyn_line import DynamicTowline
 
 #: Gravity and sea-water density as the line is given them [m/s^2], [kg/m^3].
 GRAVITY = 9.81

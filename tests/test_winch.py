@@ -15,7 +15,7 @@ import pytest
 
 import ploughsim
 from ploughsim.deck.loader import DeckError
-from ploughsim.model.dynamic_towline import DynamicTowline
+from ploughsim.engine.moordyn_line import DynamicTowline
 from ploughsim.model.winch import Winch
 
 EXAMPLE = Path(__file__).parent.parent / "examples" / "flat_sand.toml"

@@ -22,6 +22,7 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
             "ploughsim.interruption",
             "ploughsim.layers",
             "ploughsim.output.atomic",  # crash-safe file writing, used by every writer
+            "ploughsim.depth_functions",  # the deck checks soil ranges with them
         ),
     ),
     # input validation, and the physics that knows no deck (siblings: neither imports the other)
@@ -56,11 +57,12 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
     (("ploughsim.cli", "ploughsim"),),
 )
 
+#: Third-party engines that only ``ploughsim.engine`` may import (a second engine is added
+#: beside them, and nothing else has to change).
+ENGINE_LIBRARIES = ("exudyn", "moordyn")
+
 #: Imports against the order that are known and not yet removed, with the reason.
 KNOWN_EXCEPTIONS: dict[tuple[str, str], str] = {
-    # the soil-profile section builds its profile in validators (property functions)
-    ("ploughsim.deck.soil_profile_schema", "ploughsim.soil.cpt"): "profile built in the deck",
-    ("ploughsim.deck.soil_profile_schema", "ploughsim.soil.profile"): "profile built in the deck",
     # the Recorder streams its rows itself; the co-simulation step / record() split is
     # under way on its own branch (results.py, output/)
     ("ploughsim.simulation", "ploughsim.output.stream"): "recorder streams rows",

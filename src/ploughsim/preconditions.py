@@ -74,7 +74,7 @@ def check_run_preconditions(scenario: Scenario) -> list[str]:
         No steady towing state to start from.
     """
     # imported here: simulation pulls in the engine, which check needs only at this point
-    from ploughsim.model.coupled_towline import CoupledDynamicTowline
+    from ploughsim.engine.coupled_towline import CoupledDynamicTowline
     from ploughsim.simulation import _time_domain_model
     from ploughsim.vessel import VesselTowPoint, bollard_limited_start
 

@@ -19,10 +19,10 @@ from tqdm.auto import tqdm
 from ploughsim.build.plough_model import build_plough_model, record_interval
 from ploughsim.closed_loop import ClosedLoop
 from ploughsim.deck.loader import Scenario
+from ploughsim.engine.coupled_towline import CoupledDynamicTowline, run_seafloor
 from ploughsim.engine.exudyn_adapter import EngineSettings, EngineState, ExudynPlough
 from ploughsim.interruption import StopRequest
 from ploughsim.model.assembly import PloughModel
-from ploughsim.model.coupled_towline import CoupledDynamicTowline, run_seafloor
 from ploughsim.model.loads import evaluate_loads
 from ploughsim.model.rotations import attitude_from_rotation
 from ploughsim.model.slope_check import slope_warnings

@@ -16,7 +16,7 @@ import numpy as np
 
 from ploughsim.deck.errors import DeckError
 from ploughsim.deck.schema import Share, WedgeMechanics
-from ploughsim.deck.soil_profile_schema import build_profile
+from ploughsim.build.soil_profile import build_profile
 from ploughsim.build.share import share_geometry_from_deck
 from ploughsim.share.geometry import ShareGeometry
 from ploughsim.soil.layers import SoilSlice

@@ -76,6 +76,7 @@ from scipy import optimize, stats
 
 from ploughsim.build.geometry import build_mechanism_geometry
 from ploughsim.build.soil import soil_model_from_deck
+from ploughsim.build.soil_laws import SOIL_LAWS
 from ploughsim.calibration.tow_log import TowLog, TowLogError
 from ploughsim.deck.loader import Scenario
 from ploughsim.deck.quantities import AngleRange
@@ -87,10 +88,7 @@ FRICTION = "friction"
 FRICTION_BOUNDS = (0.0, 2.0)
 #: Parameters fitted by default, per soil model (deck keys of the ``[soil]`` section).
 DEFAULT_PARAMETERS: dict[str, tuple[str, ...]] = {
-    "sand_cathie_wintgens": (FRICTION, "static_coefficient", "rate_coefficient"),
-    "clay_undrained": (FRICTION, "clay_coefficient", "rate_factor_per_log_cycle"),
-    # The wedge model's parameters are soil properties; these are the uncertain ones.
-    "wedge_mechanics": (FRICTION, "friction_angle", "rate_coefficient"),
+    name: (FRICTION, *law.calibration_parameters) for name, law in SOIL_LAWS.items()
 }
 #: Default parameters of the wedge model in clay (no friction angle, no rate term).
 _WEDGE_CLAY_PARAMETERS = (FRICTION, "undrained_shear_strength")
@@ -98,16 +96,8 @@ _WEDGE_CLAY_PARAMETERS = (FRICTION, "undrained_shear_strength")
 SUPPORTED_MODELS = tuple(DEFAULT_PARAMETERS)
 #: Per model, the parameter that only a range of depths separates from the friction term,
 #: and the one that only a range of speeds identifies.
-_DEPTH_PARAMETER = {
-    "sand_cathie_wintgens": "static_coefficient",
-    "wedge_mechanics": "friction_angle",
-    "clay_undrained": "clay_coefficient",
-}
-_SPEED_PARAMETER = {
-    "sand_cathie_wintgens": "rate_coefficient",
-    "wedge_mechanics": "rate_coefficient",
-    "clay_undrained": "rate_factor_per_log_cycle",
-}
+_DEPTH_PARAMETER = {name: law.depth_parameter for name, law in SOIL_LAWS.items()}
+_SPEED_PARAMETER = {name: law.speed_parameter for name, law in SOIL_LAWS.items()}
 #: Sand parameters that act only through the pore-pressure rate term, zero onshore.
 _SAND_RATE_ONLY = ("rate_coefficient", "cavitation_coefficient", "permeability")
 #: Symbols of the equations, accepted as aliases in ``fit`` and ``fixed``.

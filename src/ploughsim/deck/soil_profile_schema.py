@@ -83,7 +83,6 @@ same layer structure, else the nearer station's profile)::
 from __future__ import annotations
 
 import math
-from pathlib import Path
 from typing import Annotated, ClassVar, Literal
 
 import numpy as np
@@ -97,15 +96,10 @@ from pydantic import (
 
 from ploughsim.deck.quantities import UnitWeight, quantity
 from ploughsim.deck.section import Section
-from ploughsim.soil.cpt import profile_from_cpt, read_cpt_ags4, read_cpt_csv
-from ploughsim.soil.profile import (
+from ploughsim.depth_functions import (
     ConstantProperty,
     LinearProperty,
     PropertyFunction,
-    RouteSoilProfile,
-    ScaledProperty,
-    SoilLayer,
-    SoilProfile,
     TabulatedProperty,
 )
 from ploughsim.units import SI_UNITS, parse_quantity, registry, to_si
@@ -238,31 +232,6 @@ class Layer(_Section):
         default=None, description="alpha = c_a / s_u for clay [-], default 0.5"
     )
     permeability: PermeabilityProperty | None = Field(default=None, description="k [m/s]")  # type: ignore[valid-type]
-
-    def _function(self, name: str) -> PropertyFunction | None:
-        spec = getattr(self, name)
-        return None if spec is None else spec.function(self.top)
-
-    def to_layer(self, bottom: float, submerged: bool, key: str) -> SoilLayer:
-        """The model-layer :class:`SoilLayer` (``key`` names this layer in errors)."""
-        weight = self.submerged_unit_weight if submerged else self.dry_unit_weight
-        if weight is None:
-            raise ValueError(f"{key}.dry_unit_weight: required onshore (water depth 0)")
-        adhesion = self._function("adhesion")
-        strength = self._function("undrained_shear_strength")
-        if adhesion is None and self.kind == "clay" and self.adhesion_factor is not None:
-            adhesion = ScaledProperty(strength, self.adhesion_factor)
-        return SoilLayer(
-            self.top,
-            bottom,
-            self.kind,
-            weight.function(self.top),
-            friction_angle=self._function("friction_angle"),
-            interface_friction_angle=self._function("interface_friction_angle"),
-            undrained_shear_strength=strength,
-            adhesion=adhesion,
-            permeability=self._function("permeability"),
-        )
 
 
 _RANGES: dict[str, tuple[float, float, bool, str, float]] = {
@@ -468,38 +437,6 @@ class CPTSource(_Section):
                 _check_range(spec.function(0.0), depths, limits, f"overrides.{name}")
         return self
 
-    def to_profile(self, base_directory: Path, submerged: bool, thickness: float, key: str):
-        """Read the file and derive the :class:`SoilProfile`."""
-        path = Path(self.file)
-        if not path.is_absolute():
-            path = Path(base_directory) / path
-        if path.suffix.lower() == ".ags":
-            cpt = read_cpt_ags4(path, self.location, self.test)
-        else:
-            cpt = read_cpt_csv(path)
-        weight = self.submerged_unit_weight if submerged else self.dry_unit_weight
-        if weight is None:
-            raise ValueError(f"{key}.dry_unit_weight: required onshore (water depth 0)")
-        overrides = {}
-        if self.overrides is not None:
-            for name in CPTOverrides.model_fields:
-                spec = getattr(self.overrides, name)
-                if spec is not None:
-                    overrides[name] = spec.function(0.0)
-        return profile_from_cpt(
-            cpt,
-            weight,
-            water_table_at_seabed=submerged,
-            overrides=overrides,
-            layer_boundaries=self.layer_boundaries,
-            cone_factor=self.cone_factor,
-            net_area_ratio=self.net_area_ratio,
-            adhesion_factor=self.adhesion_factor,
-            friction_angle_correlation=self.friction_angle_correlation,
-            minimum_layer_thickness=self.minimum_layer_thickness,
-            maximum_slice_thickness=thickness,
-        )
-
 
 class Station(_Section):
     """The soil at one distance along the route: its own layers or CPT."""
@@ -548,59 +485,3 @@ class SoilProfileSection(_Section):
                         f"stations[{index - 1}] ({before:g} m), got {after:g} m"
                     )
         return self
-
-
-def _layers_profile(
-    layers: tuple[Layer, ...], submerged: bool, thickness: float, key: str
-) -> SoilProfile:
-    converted = []
-    for index, layer in enumerate(layers):
-        bottom = math.inf if layer.bottom is None else layer.bottom
-        converted.append(layer.to_layer(bottom, submerged, f"{key}[{index}]"))
-    return SoilProfile(tuple(converted), maximum_slice_thickness=thickness)
-
-
-def build_profile(
-    section: SoilProfileSection, base_directory: str | Path, submerged: bool
-) -> SoilProfile | RouteSoilProfile:
-    """Convert a validated ``[soil.profile]`` section into the model-layer profile.
-
-    Parameters
-    ----------
-    section
-        The validated section.
-    base_directory
-        Folder of the deck; relative CPT file paths are taken from it.
-    submerged
-        ``True`` under water (buoyant unit weights, hydrostatic pore pressure), ``False``
-        onshore (dry unit weights, which must then be given).
-
-    Returns
-    -------
-    SoilProfile or RouteSoilProfile
-        A :class:`RouteSoilProfile` when the section has stations.
-
-    Raises
-    ------
-    ValueError
-        If a needed dry unit weight is missing (message names the key), or
-        :class:`~ploughsim.soil.cpt.CPTError` for a bad CPT file.
-    """
-    base = Path(base_directory)
-    thickness = section.maximum_slice_thickness
-    prefix = "soil.profile"
-    if section.layers is not None:
-        return _layers_profile(section.layers, submerged, thickness, f"{prefix}.layers")
-    if section.cpt is not None:
-        return section.cpt.to_profile(base, submerged, thickness, f"{prefix}.cpt")
-    assert section.stations is not None
-    profiles = []
-    for index, station in enumerate(section.stations):
-        key = f"{prefix}.stations[{index}]"
-        if station.layers is not None:
-            profiles.append(_layers_profile(station.layers, submerged, thickness, f"{key}.layers"))
-        else:
-            assert station.cpt is not None
-            profiles.append(station.cpt.to_profile(base, submerged, thickness, f"{key}.cpt"))
-    distances = tuple(station.distance for station in section.stations)
-    return RouteSoilProfile(distances, tuple(profiles))

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import xarray as xr
 
+from ploughsim.build.soil_laws import SOIL_LAWS
 from ploughsim.report.loading import DeckRecord
 
 
@@ -26,40 +27,7 @@ class ModelNote:
 
 
 SOIL_MODELS: dict[str, ModelNote] = {
-    "sand_cathie_wintgens": ModelNote(
-        "share soil model: calibrated sand (Cathie & Wintgens form)",
-        (
-            "Cathie, D. N. and Wintgens, J.-F. (2001), Pipeline trenching using plows: "
-            "performance and geotechnical hazards, OTC 13143.",
-        ),
-        (
-            "F = G_s gamma' D^3 plus a rate term (1/F_Darcy + 1/F_cap)^-1; the friction "
-            "term comes from the skid and heel contacts, not from the soil model.",
-            "Steady ploughing below about 1 m/s in uniform sand; G_s and G_d are to be "
-            "calibrated to tow logs (no published coefficients).",
-        ),
-    ),
-    "clay_undrained": ModelNote(
-        "share soil model: undrained clay",
-        ("Undrained clay lump F = G_c s_u D^2 [1 + lambda log10(V/V_ref)] (towforce notes).",),
-        ("No drainage rate effect; the rate factor applies above the reference velocity only.",),
-    ),
-    "wedge_mechanics": ModelNote(
-        "share soil model: wedge mechanics integrated over the share and mouldboards",
-        (
-            "Reece, A. R. (1964), The fundamental equation of earth-moving mechanics.",
-            "Hettiaratchi, D. R. P., Witney, B. D. and Reece, A. R. (1966), The calculation "
-            "of passive pressure in two-dimensional soil failure.",
-            "McKyes, E. and Ali, O. S. (1977), The cutting of soil by narrow blades.",
-            "McKyes, E. (1985), Soil Cutting and Tillage, Elsevier.",
-            "Godwin, R. J. and Spoor, G. (1977), Soil failure with narrow tines.",
-        ),
-        (
-            "Quasi-static passive failure on planar rupture surfaces, per strip of the "
-            "trench cross-section; clay undrained (phi = 0).",
-            "Saturated-sand rate term with Miedema's cavitation limit, off onshore.",
-        ),
-    ),
+    name: ModelNote(law.title, law.references, law.assumptions) for name, law in SOIL_LAWS.items()
 }
 
 TOWLINES: dict[str, ModelNote] = {

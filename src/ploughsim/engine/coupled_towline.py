@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ploughsim.model.dynamic_towline import DynamicTowline, SeafloorGrid, default_internal_step
+from ploughsim.engine.moordyn_line import DynamicTowline
+from ploughsim.model.dynamic_towline import SeafloorGrid, default_internal_step
 
 #: Margin of the line's seafloor grid around the ground it can cover [m].
 SEAFLOOR_MARGIN = 20.0
