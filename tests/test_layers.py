@@ -4,6 +4,7 @@ two modules import each other, directly or round a longer loop."""
 from __future__ import annotations
 
 import ast
+from functools import cache
 from pathlib import Path
 
 from ploughsim.layers import ENGINE_LIBRARIES, KNOWN_EXCEPTIONS, LAYERS
@@ -19,13 +20,18 @@ def module_name(path: Path) -> str:
 MODULES = {module_name(path): path for path in PACKAGE.rglob("*.py")}
 
 
+@cache
+def syntax_tree(name: str) -> ast.Module:
+    return ast.parse(MODULES[name].read_text())
+
+
 def imports_of(name: str, inside: bool = True) -> set[str]:
     """Modules ``name`` imports, at module level or inside functions: only those of the
     package when ``inside``, else every top-level name (``exudyn``, ``numpy``...)."""
     path = MODULES[name]
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found = set()
-    for node in ast.walk(ast.parse(path.read_text())):
+    for node in ast.walk(syntax_tree(name)):
         if isinstance(node, ast.Import):
             found.update(alias.name for alias in node.names)
         elif isinstance(node, ast.ImportFrom):
