@@ -15,6 +15,12 @@ from __future__ import annotations
 
 import numpy as np
 
+#: Length of cut trench kept in memory behind the share tip [m]. The heel bears a few
+#: metres behind the tip and nothing else touches the floor, so older stations are only
+#: output: the results stream stores them chunk by chunk (:mod:`ploughsim.output.stream`)
+#: and the profile forgets them, which keeps a run's memory flat however long it tows.
+KEPT_LENGTH = 500.0
+
 
 class TrenchProfile:
     """Floor elevation of the cut trench, appended as the share advances along world x.
@@ -30,6 +36,8 @@ class TrenchProfile:
         Floor slope across, :math:`\\partial z/\\partial y`, at the start [-].
     start_y
         Share tip y at the start [m], about which the floor is tilted across.
+    kept_length
+        Trench kept behind the latest station [m] (:data:`KEPT_LENGTH`).
     """
 
     def __init__(
@@ -40,7 +48,11 @@ class TrenchProfile:
         slope: float = 0.0,
         cross_slope: float = 0.0,
         start_y: float = 0.0,
+        kept_length: float = KEPT_LENGTH,
     ):
+        self.kept_length = float(kept_length)
+        self._forgotten = 0  # stations dropped from the front so far
+        self._read = 0  # stations handed out by stations_since: only those may be dropped
         self._x = np.empty(capacity)
         self._z = np.empty(capacity)
         self._y = np.empty(capacity)
@@ -52,6 +64,7 @@ class TrenchProfile:
             cross_slope,
         )
         self._count = 1
+        self._start_x = float(start_x)
         self.slope = float(slope)
 
     def record(
@@ -64,17 +77,53 @@ class TrenchProfile:
         if tip_x <= self._x[self._count - 1]:
             return
         if self._count == self._x.size:
-            for name in ("_x", "_z", "_y", "_cross"):
-                setattr(self, name, np.resize(getattr(self, name), 2 * self._x.size))
+            self._make_room(tip_x)
         index = self._count
         self._x[index], self._z[index] = tip_x, tip_z
         self._y[index], self._cross[index] = tip_y, cross_slope
         self._count += 1
 
+    def _make_room(self, tip_x: float) -> None:
+        """Forget the stations beyond :attr:`kept_length` behind the tip, else grow."""
+        old = int(np.searchsorted(self._x[: self._count], tip_x - self.kept_length)) - 1
+        old = min(old, self._read - self._forgotten)  # never one the results have not seen
+        if old > self._count // 2:  # at least half the buffer freed: shift, do not grow
+            for column in (self._x, self._z, self._y, self._cross):
+                column[: self._count - old] = column[old : self._count]
+            self._count -= old
+            self._forgotten += old
+            return
+        for name in ("_x", "_z", "_y", "_cross"):
+            setattr(self, name, np.resize(getattr(self, name), 2 * self._x.size))
+
+    @property
+    def recorded(self) -> int:
+        """Number of stations recorded since the start, forgotten ones included."""
+        return self._forgotten + self._count
+
+    def stations_since(self, index: int) -> tuple[np.ndarray, np.ndarray]:
+        """Tip x and floor elevation of the stations recorded from ``index`` on [m].
+
+        Stations are forgotten only once they have been handed out here, so a reader
+        that asks with the count it had (:attr:`recorded`) loses none however seldom it
+        reads; between reads the profile may grow beyond the kept length.
+
+        Raises
+        ------
+        IndexError
+            If ``index`` asks for stations already handed out and forgotten.
+        """
+        first = index - self._forgotten
+        if first < 0:
+            raise IndexError(f"trench stations from {index} on were partly forgotten")
+        self._read = self.recorded
+        return self._x[first : self._count].copy(), self._z[first : self._count].copy()
+
     def floor_height(self, x: float, y: float | None = None) -> float:
         """Floor elevation under world (x, y) [m]; ``y`` None: on the tip's line.
 
-        Behind the start the floor continues at :attr:`slope`; ahead of the last record
+        Behind the start (or behind the kept length, where nothing bears) the floor
+        continues at :attr:`slope` from the oldest station kept; ahead of the last record
         it is held level (the tip has not cut it yet).
         """
         last = self._count - 1
@@ -102,11 +151,6 @@ class TrenchProfile:
         return float(column[index] + weight * (column[index + 1] - column[index]))
 
     @property
-    def distance(self) -> np.ndarray:
-        """Recorded tip x positions [m]."""
-        return self._x[: self._count].copy()
-
-    @property
-    def floor(self) -> np.ndarray:
-        """Recorded floor elevations on the tip's line [m]."""
-        return self._z[: self._count].copy()
+    def start_x(self) -> float:
+        """Tip x at the start of the run [m] (the first station ever recorded)."""
+        return self._start_x

@@ -246,9 +246,7 @@ class RunStream:
         return results.dataset_attributes(self.scenario, self.events, termination, self.settings)
 
     def _new_trench_stations(self) -> dict[str, tuple]:
-        stations, floor = self.trench.distance, self.trench.floor
-        new = slice(self._stations_stored, stations.size)
-        self._stations_stored = stations.size
-        seabed = np.array([float(self._seabed.height(float(x), 0.0)) for x in stations[new]])
-        start = float(stations[0]) if stations.size else 0.0
-        return results.trench_variables(stations[new], floor[new], seabed, start)
+        stations, floor = self.trench.stations_since(self._stations_stored)
+        self._stations_stored = self.trench.recorded
+        seabed = np.array([float(self._seabed.height(float(x), 0.0)) for x in stations])
+        return results.trench_variables(stations, floor, seabed, self.trench.start_x)
