@@ -66,6 +66,8 @@ class ClosedLoop:
             "estimated_share_depth": float(steady.share_depth),
             "depth_cylinder_command": float(steady.depth_cylinder_command),
             "steering_angle_command": float(deck.control.steering_angle),
+            # the schedule's target once the depth controller runs (see `update`)
+            "target_depth": float(deck.control.target_depth),
         }
         wheelbase = skid_to_share_distance(geometry)
 
@@ -189,11 +191,12 @@ class ClosedLoop:
                 self.geometry, measured_pitch, measured_stroke
             )
             travelled = float(state.configuration.body.position[0]) - self._start_x
+            target = self.target_at(travelled)
             command = self.depth_controller.step(
                 estimate,
                 h,
                 cylinder_force=tuple(parts["depth_cylinder_force"]),
-                target_depth=self.target_at(travelled),
+                target_depth=target,
             )
             self._book_actuator_work(
                 parts["depth_cylinder_length"],
@@ -204,6 +207,7 @@ class ClosedLoop:
             engine.set_depth_cylinder_commands((command, command))
             self.signals["estimated_share_depth"] = estimate
             self.signals["depth_cylinder_command"] = command
+            self.signals["target_depth"] = target
         if self.steering_controller is not None:
             tip = state.configuration.body.position
             yaw = attitude_from_rotation(state.configuration.body.rotation)[2]

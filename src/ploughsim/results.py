@@ -19,95 +19,16 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ploughsim.recording import variables as output_table
 from ploughsim.version import __version__
 
 SIDES = ["port", "starboard"]
 COMPONENTS = ["x", "y", "z"]
 
-#: name -> (units, long name, extra dims)
+#: name -> (units, long name, extra dims) of every time series, from the output table.
 VARIABLES: dict[str, tuple[str, str, tuple[str, ...]]] = {
-    "position": ("m", "share tip position in the world frame", ("component",)),
-    "speed": ("m s-1", "horizontal speed of the share tip", ()),
-    "pitch": ("degree", "body pitch, nose up positive", ()),
-    "roll": ("degree", "body roll, port side up positive", ()),
-    "yaw": ("degree", "body heading, to port positive", ()),
-    "share_depth": ("m", "share tip depth below the local seabed", ()),
-    "tow_force": ("N", "towline tension at the bridle", ()),
-    "tow_force_vessel": ("N", "towline tension at the vessel", ()),
-    "tow_angle": ("degree", "towline angle above horizontal at the bridle", ()),
-    "skid_normal_force": ("N", "seabed normal force on each skid shoe", ("skid",)),
-    "skid_friction_force": ("N", "seabed friction force on each skid shoe", ("skid",)),
-    "skid_arm_joint_force": (
-        "N",
-        "force of each skid arm on the steering frame at its hinge, body frame",
-        ("skid", "component"),
-    ),
-    "shoe_pin_force": (
-        "N",
-        "force of each skid shoe on its arm at the shoe pin, body frame",
-        ("skid", "component"),
-    ),
-    "shoe_pitch": (
-        "degree",
-        "skid shoe pitch on its pin relative to the arm, nose down positive",
-        ("skid",),
-    ),
-    "skid_sinkage": ("m", "penetration of each shoe's deepest point into the seabed", ("skid",)),
-    "heel_sinkage": ("m", "penetration of the heel's deepest point into the trench floor", ()),
-    "depth_cylinder_force": ("N", "depth-cylinder thrust (compression positive)", ("skid",)),
-    "depth_cylinder_length": ("m", "depth-cylinder pin-to-pin length", ("skid",)),
-    "steering_cylinder_force": (
-        "N",
-        "steering-cylinder thrust (compression positive)",
-        ("steering_cylinder",),
-    ),
-    "steering_angle": ("degree", "steering frame angle relative to the body, port positive", ()),
-    "soil_force_friction": ("N", "friction term: skid and heel friction", ()),
-    "soil_force_static": ("N", "static passive share resistance term", ()),
-    "soil_force_rate": ("N", "rate-dependent share resistance term", ()),
-    "soil_force_total": ("N", "friction plus static plus rate terms", ()),
-    "heel_normal_force": ("N", "trench-floor normal force on the share heel", ()),
-    "share_vertical_force": ("N", "soil force on the share, downward positive", ()),
-    "skid_lateral_force": (
-        "N",
-        "sideways (across the shoe, port positive) seabed force on each skid shoe",
-        ("skid",),
-    ),
-    "cross_track_error": ("m", "share tip's offset from the route, port positive", ()),
-    "heading_error": ("degree", "body heading less the route heading", ()),
-    "steering_angle_command": ("degree", "steering angle commanded to the cylinders", ()),
-    "depth_cylinder_command": ("m", "commanded depth-cylinder length (servo set point)", ()),
-    "estimated_share_depth": ("m", "share depth as the depth controller estimates it", ()),
-    "energy_actuator_work": ("J", "work of the servos moving the cylinder set points", ()),
-    "share_centre_of_pressure": (
-        "m",
-        "point of the share force's line of action in the mid-plane, body frame from the tip",
-        ("component",),
-    ),
-    "energy_towline_work": (
-        "J",
-        "work put in through the towline: by the vessel and winch on a straight elastic "
-        "line (its strain energy is in the audit), else by the line on the plough",
-        (),
-    ),
-    "vessel_position": ("m", "vessel tow point position in the world frame", ("component",)),
-    "vessel_speed": ("m s-1", "horizontal speed of the vessel tow point", ()),
-    "vessel_pull": ("N", "horizontal pull of the towline on the vessel, against its track", ()),
-    "tow_angle_vessel": ("degree", "towline elevation toward the vessel at the tow point", ()),
-    "towline_layback": ("m", "horizontal distance from the bridle to the vessel tow point", ()),
-    "towline_touchdown_distance": (
-        "m",
-        "horizontal distance from the bridle to where the line leaves the seabed (0: none)",
-        (),
-    ),
-    "towline_length": ("m", "unstretched towline length (changes with winch payout)", ()),
-    "winch_payout_rate": ("m s-1", "winch payout rate, hauling in negative", ()),
-    "energy_soil_dissipation": ("J", "energy dissipated by the share soil forces", ()),
-    "energy_friction_dissipation": ("J", "energy dissipated by skid and heel friction", ()),
-    "energy_damping_dissipation": ("J", "energy dissipated by contact and cylinder damping", ()),
-    "energy_potential": ("J", "potential energy of the submerged weights", ()),
-    "energy_kinetic": ("J", "kinetic energy of the plough bodies", ()),
-    "energy_elastic": ("J", "energy stored in contacts, cylinders and towline", ()),
+    variable.name: (variable.units, variable.long_name, variable.dimensions)
+    for variable in output_table.TIME_SERIES
 }
 
 
@@ -148,18 +69,19 @@ def time_variables(rows: list[dict], reference_mechanical: float) -> dict[str, t
     """
     count = len(rows)
     variables = {
-        "time": (("time",), np.array([row["time"] for row in rows], float), TIME_ATTRIBUTES),
-        "distance": (
+        variable.name: (
             ("time",),
-            np.array([row["distance"] for row in rows], float),
-            DISTANCE_ATTRIBUTES,
-        ),
+            np.array([row[variable.name] for row in rows], float),
+            variable.attributes,
+        )
+        for variable in output_table.COORDINATES
     }
-    for name, (units, long_name, dims) in VARIABLES.items():
+    for variable in output_table.TIME_SERIES:
+        name, dims = variable.name, variable.dimensions
         values = np.array([np.asarray(row[name], float) for row in rows]).reshape(
             (count, *[DIMENSION_SIZES[d] for d in dims])
         )
-        variables[name] = (("time", *dims), values, {"units": units, "long_name": long_name})
+        variables[name] = (("time", *dims), values, variable.attributes)
     mechanical = np.array([mechanical_energy(row) for row in rows])
     work = variables["energy_towline_work"][1] + variables["energy_actuator_work"][1]
     dissipated = sum(variables[name][1] for name in DISSIPATION)
@@ -167,26 +89,21 @@ def time_variables(rows: list[dict], reference_mechanical: float) -> dict[str, t
         error = np.where(
             work > 0, (work - dissipated - (mechanical - reference_mechanical)) / work, 0.0
         )
-    variables["energy_balance_error"] = (
-        ("time",),
-        error,
-        {
-            "units": "1",
-            "long_name": "towline work less dissipation less change of energy, over work",
-        },
-    )
+    balance = output_table.ENERGY_BALANCE_ERROR
+    variables[balance.name] = (("time",), error, balance.attributes)
+    terms, nodes = output_table.OPTIONAL_SERIES
     term_names = share_term_names(rows[0]) if rows else []
     if term_names:  # the wedge model reports its terms; the calibrated lumps have none
-        variables["share_force_terms"] = (
-            ("time", "share_term"),
-            np.array([[row["share_force_terms"][n] for n in term_names] for row in rows]),
-            {"units": "N", "long_name": "backward horizontal part of each share force term"},
+        variables[terms.name] = (
+            ("time", *terms.dimensions),
+            np.array([[row[terms.name][n] for n in term_names] for row in rows]),
+            terms.attributes,
         )
-    if rows and rows[0]["towline_nodes"] is not None:  # the dynamic line's shape
-        variables["towline_node_position"] = (
-            ("time", "towline_node", "component"),
-            np.array([row["towline_nodes"] for row in rows]),
-            {"units": "m", "long_name": "towline node positions, node 0 at the bridle"},
+    if rows and rows[0][nodes.name] is not None:  # the dynamic line's shape
+        variables[nodes.name] = (
+            ("time", *nodes.dimensions),
+            np.array([row[nodes.name] for row in rows]),
+            nodes.attributes,
         )
     return variables
 
@@ -196,9 +113,9 @@ def share_term_names(row: dict) -> list[str]:
     return list(row["share_force_terms"])
 
 
-TIME_ATTRIBUTES = {"units": "s", "long_name": "simulated time"}
-DISTANCE_ATTRIBUTES = {"units": "m", "long_name": "distance travelled by the share tip along x"}
-TRENCH_DISTANCE_ATTRIBUTES = {"units": "m", "long_name": "distance along the trench from the start"}
+TIME_ATTRIBUTES = output_table.BY_NAME["time"].attributes
+DISTANCE_ATTRIBUTES = output_table.BY_NAME["distance"].attributes
+TRENCH_DISTANCE_ATTRIBUTES = output_table.TRENCH_DISTANCE.attributes
 
 
 def trench_variables(stations: np.ndarray, floor: np.ndarray, seabed: np.ndarray, start: float):
@@ -216,12 +133,12 @@ def trench_variables(stations: np.ndarray, floor: np.ndarray, seabed: np.ndarray
         "trench_floor_elevation": (
             ("trench_station",),
             floor,
-            {"units": "m", "long_name": "elevation of the cut trench floor"},
+            output_table.TRENCH_FLOOR_ELEVATION.attributes,
         ),
         "trench_depth": (
             ("trench_station",),
             seabed - floor,
-            {"units": "m", "long_name": "depth of the cut trench below the seabed"},
+            output_table.TRENCH_DEPTH.attributes,
         ),
     }
 
@@ -281,25 +198,9 @@ def scenario_seabed_heights(scenario, x: np.ndarray) -> np.ndarray:
 
 
 #: Channels summarised (mean, minimum, maximum over the steady window).
-SUMMARY_CHANNELS = (
-    "tow_force",
-    "tow_force_vessel",
-    "tow_angle",
-    "share_depth",
-    "pitch",
-    "roll",
-    "yaw",
-    "speed",
-    "soil_force_friction",
-    "soil_force_static",
-    "soil_force_rate",
-    "heel_normal_force",
-    "vessel_speed",
-    "tow_angle_vessel",
-    "towline_layback",
-    "towline_touchdown_distance",
-    "towline_length",
-)
+SUMMARY_CHANNELS = output_table.summarised(output_table.SUMMARY_RANGE)
+#: Per-side channels summarised by each side's mean and maximum.
+SUMMARY_SIDE_CHANNELS = output_table.summarised(output_table.SUMMARY_SIDES)
 
 
 def _over_time(values: xr.DataArray, statistic: str) -> list:
@@ -355,15 +256,16 @@ class Results:
                 "minimum": float(np.min(values)) if values.size else None,
                 "maximum": float(np.max(values)) if values.size else None,
             }
-        for name in ("skid_normal_force", "depth_cylinder_force", "steering_cylinder_force"):
+        for name in SUMMARY_SIDE_CHANNELS:
             channels[name] = {
-                "units": "N",
+                "units": window[name].attrs["units"],
                 "mean": _over_time(window[name], "mean"),
                 "maximum": _over_time(window[name], "max"),
             }
-        joint = window["skid_arm_joint_force"]
-        channels["skid_arm_joint_force"] = {
-            "units": "N",
+        (joint_name,) = output_table.summarised(output_table.SUMMARY_MAGNITUDE)
+        joint = window[joint_name]
+        channels[joint_name] = {
+            "units": joint.attrs["units"],
             "frame": "body (x forward, y port, z up); force of arm on frame",
             "mean": joint.mean("time").values.tolist() if joint.sizes["time"] else None,
             "maximum_magnitude": _over_time(np.sqrt((joint**2).sum("component")), "max"),

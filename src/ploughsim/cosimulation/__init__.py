@@ -1,0 +1,1 @@
+"""Between two engine steps: controllers, vessel, winch, towline, energy audit, checks."""

@@ -1,0 +1,97 @@
+"""The engine's callback before every step: the co-simulation step and one row of outputs.
+
+Every step's row is built (:func:`ploughsim.recording.record.record`); one every record
+interval is kept and handed to the run's stream
+(:class:`ploughsim.output.stream.RunStream`), which stores rows in chunks, so memory does
+not grow with the run.
+"""
+
+from __future__ import annotations
+
+from ploughsim.cosimulation.divergence import non_finite_state
+from ploughsim.cosimulation.step import CoSimulationStep
+from ploughsim.engine.exudyn_adapter import EngineState
+from ploughsim.interruption import StopRequest
+from ploughsim.recording.record import record
+
+#: ``termination`` of a run stopped by a signal (Ctrl-C, SIGTERM) or a stop request.
+INTERRUPTED = "interrupted"
+#: Steps between two updates of the progress bar.
+PROGRESS_STEPS = 50
+
+
+class Recorder:
+    """Runs the co-simulation step, builds one row per step and keeps one every record
+    interval.
+
+    ``stop``, when given, is polled before every step: once it is set the run ends
+    cleanly as interrupted.
+
+    Parameters
+    ----------
+    step
+        The run's co-simulation step.
+    stream
+        Where kept rows go (``append(row)``; its ``events`` are the run's events).
+    progress
+        A progress bar (``update(steps)``), or None.
+    stop
+        The stop request to poll, or None.
+    """
+
+    def __init__(
+        self, step: CoSimulationStep, stream, progress=None, stop: StopRequest | None = None
+    ):
+        self.step = step
+        self.stream = stream
+        self.progress = progress
+        self.stop = stop
+        self.record_every = step.settings.record_every
+        self.final = False
+        self.steps = 0  # rows built, kept or not
+        self._keep = True
+        self._unkept: dict | None = None  # the last row built, when it was not kept
+        #: OSError of storing a chunk (full disk...): raised by `simulate` after the run
+        self.output_error: OSError | None = None
+        self.events: list[dict] = self.stream.events
+        self.termination = "completed"
+
+    def __call__(self, state: EngineState) -> bool:
+        if self.output_error is not None:  # the results cannot be stored: stop here
+            return False
+        if self.stop is not None and self.stop.requested and not self.final:
+            self.termination = INTERRUPTED
+            return False
+        failure = non_finite_state(state)
+        if failure is not None:
+            self.termination = failure
+            return False
+        keep = self._keep = self.steps % self.record_every == 0 or self.final
+        context = self.step.observe(state, keep)
+        self._store(record(context))
+        if not self.final:  # the last state is recorded; nothing comes after it
+            self.step.advance(context)
+        if self.progress is not None and self.steps % PROGRESS_STEPS == 0:
+            self.progress.update(PROGRESS_STEPS)
+        failure = self.step.check(context)
+        if failure is not None:
+            self.termination = failure
+            return False
+        return True
+
+    def _store(self, row: dict) -> None:
+        """Hand the step's row to the stream if this step is kept; count it either way."""
+        self._unkept = None if self._keep else row
+        if self._keep and self.output_error is None:
+            try:
+                self.stream.append(row)
+            except OSError as error:  # raised here, Exudyn would bury it in its own text
+                self.output_error = error
+        self.steps += 1
+
+    def store_last_row(self) -> None:
+        """Keep the last row built even if it fell between two record times: the state
+        just before a run diverged or was stopped is the one worth having."""
+        if self._unkept is not None and self.output_error is None:
+            self.stream.append(self._unkept)
+            self._unkept = None

@@ -1,0 +1,1 @@
+"""One row of outputs per engine step: the table of output variables and `record`."""
