@@ -21,9 +21,15 @@ CHECK_TIME_LIMIT = 50.0
 EXIT_OUTPUT_ERROR = 4
 
 
+def _shown_unit(units: str) -> tuple[str, float]:
+    """The unit the console shows for a stored unit, and the factor to it (forces in kN)."""
+    return {"N": ("kN", 1e-3)}.get(units, (units, 1.0))
+
+
 def _summary_table(summary: dict) -> str:
+    from ploughsim.recording import variables as output_table
+
     channels = summary["channels"]
-    kilo = {"N": ("kN", 1e-3)}
     lines = [
         f"{summary['title']}",
         f"termination: {summary['termination']}   simulated {summary['simulated_time_s']:.1f} s, "
@@ -38,20 +44,22 @@ def _summary_table(summary: dict) -> str:
     for name, values in channels.items():
         if not isinstance(values.get("mean"), float):
             continue
-        unit, factor = kilo.get(values["units"], (values["units"], 1.0))
+        unit, factor = _shown_unit(values["units"])
         lines.append(
             f"  {name:<26}{values['mean'] * factor:>12.4g}{values['minimum'] * factor:>12.4g}"
             f"{values['maximum'] * factor:>12.4g}  {unit}"
         )
-    for name in ("skid_normal_force", "depth_cylinder_force", "steering_cylinder_force"):
-        port, starboard = (v * 1e-3 for v in channels[name]["mean"])
-        lines.append(f"  {name + ' (port/stbd)':<38}{port:>12.4g}{starboard:>12.4g}  kN")
-    joint = channels["skid_arm_joint_force"]["mean"][0]
-    lines.append(
-        "  skid_arm_joint_force port (x, y, z, body frame): "
-        + ", ".join(f"{v * 1e-3:.4g}" for v in joint)
-        + " kN"
-    )
+    for name in output_table.summarised(output_table.SUMMARY_SIDES):
+        unit, factor = _shown_unit(channels[name]["units"])
+        port, starboard = (v * factor for v in channels[name]["mean"])
+        lines.append(f"  {name + ' (port/stbd)':<38}{port:>12.4g}{starboard:>12.4g}  {unit}")
+    for name in output_table.summarised(output_table.SUMMARY_MAGNITUDE):
+        unit, factor = _shown_unit(channels[name]["units"])
+        lines.append(
+            f"  {name} port (x, y, z, body frame): "
+            + ", ".join(f"{v * factor:.4g}" for v in channels[name]["mean"][0])
+            + f" {unit}"
+        )
     lines.append(f"  energy balance error: {summary['energy_balance_error']:.2%}")
     for event in summary["events"]:
         lines.append(

@@ -26,13 +26,15 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import ScalarFormatter
 
 from ploughsim.output.axis_span import axis_span
+from ploughsim.recording.variables import attribute
 
 PLOT_DPI = 120
 KILONEWTONS_PER_TONNE_FORCE = 9.80665
 
 # Accepted units per quantity with their scale to the quantity's base unit, so that values
 # are plotted in the intended unit even if a producer writes kN or rad instead of the
-# documented N or degree. A missing units attribute means the documented base unit.
+# documented N or degree. A missing units attribute means the output table's unit
+# (:mod:`ploughsim.recording.variables`), else the unit plotted.
 _QUANTITY_UNITS = {
     "force": {"N": 1.0, "kN": 1e3, "MN": 1e6},
     "energy": {"J": 1.0, "kJ": 1e3, "MJ": 1e6},
@@ -54,7 +56,7 @@ Series = list[tuple[str, np.ndarray, np.ndarray]]
 
 def _in_unit(variable: xr.DataArray, unit: str) -> np.ndarray:
     """Return the values converted to ``unit``; raise ValueError if the units do not fit."""
-    source = variable.attrs.get("units", unit)
+    source = attribute(variable, "units", unit)
     if source == unit:
         return np.asarray(variable.values, dtype=float)
     if source not in _UNIT_SCALES or _UNIT_SCALES[source][0] != _UNIT_SCALES[unit][0]:

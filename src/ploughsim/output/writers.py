@@ -26,6 +26,7 @@ import xarray as xr
 
 from ploughsim.output import plots
 from ploughsim.output.folder import remove_if_empty
+from ploughsim.recording.variables import attribute
 
 NETCDF_FILENAME = "results.nc"
 SUMMARY_FILENAME = "summary.json"
@@ -218,7 +219,7 @@ def write_summary(
 
 
 def _column_name(base: str, variable: xr.DataArray) -> str:
-    units = variable.attrs.get("units")
+    units = attribute(variable, "units")
     return f"{base} [{units}]" if units not in (None, "") else base
 
 
@@ -234,7 +235,8 @@ def timeseries_columns(dataset: xr.Dataset) -> dict[str, np.ndarray]:
     Columns are ``time [s]``, ``distance [m]`` (when present), other coordinates along
     ``time``, then the data variables in Dataset order. A variable with further dimensions
     gives one column per label combination, for example ``skid_normal_force_port [N]`` or
-    ``skid_arm_joint_force_port_x [N]``; the units come from the ``units`` attribute.
+    ``skid_arm_joint_force_port_x [N]``; the units come from the ``units`` attribute
+    (or the output table, :mod:`ploughsim.recording.variables`, when it is missing).
 
     Parameters
     ----------

@@ -521,7 +521,20 @@ def summarised(kind: str) -> tuple[str, ...]:
     return tuple(variable.name for variable in TIME_SERIES if variable.summary == kind)
 
 
-def table_units(name: str, default: str | None = None) -> str | None:
-    """The table's unit of the variable ``name``; ``default`` for a name not in it."""
-    variable = BY_NAME.get(str(name))
-    return default if variable is None else variable.units
+def attribute(variable, key: str, default: str | None = None) -> str | None:
+    """A CF attribute (``units``, ``long_name``) of a Dataset variable, from the table
+    when the variable does not carry it (older or hand-made files).
+
+    Parameters
+    ----------
+    variable
+        An ``xarray.DataArray`` (anything with ``name`` and ``attrs``).
+    key
+        ``"units"`` or ``"long_name"``.
+    default
+        The value when neither the variable nor the table has one.
+    """
+    if key in variable.attrs:
+        return variable.attrs[key]
+    known = BY_NAME.get(str(variable.name))
+    return default if known is None else known.attributes[key]

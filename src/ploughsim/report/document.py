@@ -215,7 +215,7 @@ def _references_body(dataset: xr.Dataset, record: DeckRecord) -> str:
 def _run_page(dataset: xr.Dataset, page: _Page) -> str:
     record = deck_record(dataset)
     pull = summary.bollard_pull(record)
-    target = summary.target_depth(record)
+    target = summary.target_depth(dataset, record)
     title = str(dataset.attrs.get("title") or "ploughsim run")
     settings = summary.engine_settings(dataset)
     header = _header(dataset, title)

@@ -1,5 +1,8 @@
 """Display units and axis labels from the CF-style ``units`` and ``long_name`` attributes.
 
+A variable without them takes them from the output table
+(:mod:`ploughsim.recording.variables`), the one place they are defined.
+
 The results are SI; engineers read tow and joint forces in kN and energies in kJ, so
 the report scales those for display and says so in every label and table heading.
 """
@@ -9,6 +12,8 @@ from __future__ import annotations
 import math
 
 import xarray as xr
+
+from ploughsim.recording.variables import attribute
 
 #: CF unit string -> (unit shown, factor from the stored value to the shown one).
 DISPLAY_UNITS: dict[str, tuple[str, float]] = {
@@ -27,13 +32,13 @@ def display_unit(units: str) -> tuple[str, float]:
 
 def variable_unit(variable: xr.DataArray) -> tuple[str, float]:
     """:func:`display_unit` of a variable's ``units`` attribute."""
-    return display_unit(str(variable.attrs.get("units", "")))
+    return display_unit(str(attribute(variable, "units", "")))
 
 
 def axis_label(variable: xr.DataArray, text: str | None = None) -> str:
     """``"<long name> [<unit>]"`` for an axis; ``text`` replaces the long name."""
     unit, _ = variable_unit(variable)
-    name = text or str(variable.attrs.get("long_name", variable.name))
+    name = text or str(attribute(variable, "long_name", variable.name))
     return f"{name} [{unit}]"
 
 

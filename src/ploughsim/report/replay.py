@@ -39,6 +39,7 @@ from ploughsim.report.decimate import PLOT_SAMPLES, REPLAY_FRAMES, envelope_indi
 from ploughsim.report.figures import TEMPLATE, rounded_list
 from ploughsim.report.loading import DeckRecord
 from ploughsim.report.solids import ARMS, BODY, FRAME, Solid, plough_solids
+from ploughsim.report.summary import target_depth
 
 #: Seabed grid of one window: samples along and across the track. A long run pages
 #: through up to 200 windows, so the grid is what keeps the replay's share of an hour's
@@ -64,7 +65,9 @@ class Replay:
     payload: dict[str, Any]
 
 
-def _arm_angles(geometry: MechanismGeometry, deck, lengths: np.ndarray, side: int) -> np.ndarray:
+def _arm_angles(
+    geometry: MechanismGeometry, target: float, lengths: np.ndarray, side: int
+) -> np.ndarray:
     """Arm angles [rad] giving the recorded depth-cylinder lengths of one side."""
     angles = np.linspace(-1.2, 1.2, 2401)
     table = np.array([depth_cylinder_length(geometry, side, a) for a in angles])
@@ -75,7 +78,6 @@ def _arm_angles(geometry: MechanismGeometry, deck, lengths: np.ndarray, side: in
     hinge_height = geometry.pivot[2] + geometry.hinges[side][2]
     heights = np.array([hinge_height + (rotation_y(a) @ shoe)[2] for a in angles])
     drops = np.array([(rotation_y(a) @ shoe)[2] for a in angles])
-    target = deck.control.target_depth
     misfit = np.where(drops < 0.0, np.abs(heights + target), np.inf)
     start = int(np.argmin(misfit))
     slope = np.sign(np.diff(table))
@@ -90,7 +92,7 @@ def _arm_angles(geometry: MechanismGeometry, deck, lengths: np.ndarray, side: in
     return np.interp(lengths, branch_lengths[order], branch_angles[order])
 
 
-def _configurations(dataset: xr.Dataset, deck, geometry, frames) -> list[Configuration]:
+def _configurations(dataset: xr.Dataset, target, geometry, frames) -> list[Configuration]:
     position = np.asarray(dataset["position"].values, float)[frames]
     attitude = [
         np.radians(np.asarray(dataset[name].values, float)[frames])
@@ -100,10 +102,10 @@ def _configurations(dataset: xr.Dataset, deck, geometry, frames) -> list[Configu
     ]
     if "depth_cylinder_length" in dataset:
         lengths = np.asarray(dataset["depth_cylinder_length"].values, float)[frames]
-        arms = [_arm_angles(geometry, deck, lengths[:, side], side) for side in range(2)]
+        arms = [_arm_angles(geometry, target, lengths[:, side], side) for side in range(2)]
     else:
         level = np.full(len(frames), depth_cylinder_length(geometry, 0, 0.0))
-        arms = [_arm_angles(geometry, deck, level, side) for side in range(2)]
+        arms = [_arm_angles(geometry, target, level, side) for side in range(2)]
     coordinates = np.column_stack([position, *attitude, *arms])
     return [configuration(geometry, q) for q in coordinates]
 
@@ -237,7 +239,7 @@ def build_replay(
         return None
     geometry = MechanismGeometry.from_deck(deck)
     frames = uniform_indices(dataset["time"].size, REPLAY_FRAMES)
-    configs = _configurations(dataset, deck, geometry, frames)
+    configs = _configurations(dataset, target_depth(dataset, record), geometry, frames)
     solids = plough_solids(deck, geometry)
     world = [np.concatenate([_world(solid, config) for solid in solids]) for config in configs]
     first = world[0]

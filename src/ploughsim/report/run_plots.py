@@ -33,6 +33,8 @@ from ploughsim.report.labels import axis_label, display_unit, variable_unit
 
 SIDE_COLOURS = {"port": PORT_COLOUR, "starboard": STARBOARD_COLOUR}
 PANEL_HEIGHT = 280
+#: Colour of a set value or a limit drawn with a history (target depth, bollard pull).
+LIMIT_COLOUR = "#cb4335"
 
 
 @dataclass
@@ -97,7 +99,9 @@ def tow_force_panels(dataset: xr.Dataset, bollard_pull: float | None) -> list[Pa
     )
     if bollard_pull is not None:
         unit_factor = display_unit("N")[1]
-        top.traces.append(_constant("bollard pull", bollard_pull * unit_factor, count, "#cb4335"))
+        top.traces.append(
+            _constant("bollard pull", bollard_pull * unit_factor, count, LIMIT_COLOUR)
+        )
     panels = [top]
     if "share_force_terms" in dataset:
         terms = Panel(axis_label(dataset["share_force_terms"], "share force terms"))
@@ -156,7 +160,8 @@ def towline_panels(dataset: xr.Dataset) -> list[Panel]:
 
 
 def depth_panels(dataset: xr.Dataset, target_depth: float | None) -> list[Panel]:
-    """Share depth below the local seabed, with the controller's estimate and the target."""
+    """Share depth below the local seabed, with the controller's estimate and the target
+    (the recorded ``target_depth``; ``target_depth`` for results without it)."""
     panel = Panel(axis_label(dataset["share_depth"], "share depth"))
     panel.traces.append(Trace("share depth", _values(dataset, "share_depth"), colour="#111"))
     if "estimated_share_depth" in dataset:
@@ -167,9 +172,12 @@ def depth_panels(dataset: xr.Dataset, target_depth: float | None) -> list[Panel]
                 dash="dot",
             )
         )
-    if target_depth is not None:
+    if "target_depth" in dataset:
+        target = _values(dataset, "target_depth")
+        panel.traces.append(Trace("target depth", target, colour=LIMIT_COLOUR, dash="dash"))
+    elif target_depth is not None:
         panel.traces.append(
-            _constant("target depth", target_depth, dataset["time"].size, "#cb4335")
+            _constant("target depth", target_depth, dataset["time"].size, LIMIT_COLOUR)
         )
     return [panel]
 

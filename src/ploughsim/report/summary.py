@@ -121,8 +121,12 @@ def rated_tow_force(record: DeckRecord) -> float | None:
     return None if value is None else float(value)
 
 
-def target_depth(record: DeckRecord) -> float | None:
-    """The deck's ``control.target_depth`` [m], None when unknown."""
+def target_depth(dataset: xr.Dataset, record: DeckRecord) -> float | None:
+    """The run's target share depth [m]: the last recorded ``target_depth`` (a schedule's
+    final target), else, in results without it, the deck's ``control.target_depth``;
+    None when unknown."""
+    if "target_depth" in dataset and dataset["target_depth"].size:
+        return float(dataset["target_depth"][-1])
     if record.deck is not None:
         return float(record.deck.control.target_depth)
     value = record.raw.get("control", {}).get("target_depth")
@@ -158,7 +162,7 @@ def key_figures(dataset: xr.Dataset, record: DeckRecord) -> list[KeyFigure]:
     """The key results of a run (module docstring for the windows)."""
     window = steady_window(dataset)
     pull = bollard_pull(record)
-    target = target_depth(record)
+    target = target_depth(dataset, record)
     figures = [
         KeyFigure(
             "tow_force_mean",
