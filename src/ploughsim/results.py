@@ -4,10 +4,11 @@ Dimensions: ``time`` [s]; ``skid`` and ``steering_cylinder`` (port, starboard);
 ``component`` (x, y, z; body frame for joint forces, world for positions);
 ``trench_station`` for the cut trench profile; ``towline_node`` (node 0 at the bridle) for
 the dynamic towline's shape at the output period. Every variable carries CF-style
-``units`` and a ``long_name``; the Dataset attributes carry the package version, the
-engine and its settings, the canonical deck and its SHA-256, the deck as its file wrote
-it (``deck_as_written``: presets merged, quantities as their text, for the report), the
-events and how the run ended.
+``units`` and a ``long_name``, both from the output table
+(:mod:`ploughsim.recording.variables`), where each variable is defined; the Dataset
+attributes carry the package version, the engine and its settings, the canonical deck
+and its SHA-256, the deck as its file wrote it (``deck_as_written``: presets merged,
+quantities as their text, for the report), the events and how the run ended.
 """
 
 from __future__ import annotations
