@@ -64,8 +64,8 @@ def test_sandwave_study_gives_the_documented_metrics_and_files(scenario, schedul
     units = {
         "tow_force_mean": "N",
         "tow_force_peak": "N",
-        "share_depth_min": "m",
-        "share_depth_max": "m",
+        "share_depth_minimum": "m",
+        "share_depth_maximum": "m",
         "depth_variation": "m",
         "depth_variation_ratio": "1",
         "kinematic_depth_variation_ratio": "1",
@@ -78,7 +78,7 @@ def test_sandwave_study_gives_the_documented_metrics_and_files(scenario, schedul
         assert dataset[name].attrs["units"] == unit, name
     case = dataset.isel(wavelength_ratio=0, wave_height=0)
     assert float(case["depth_variation"]) == pytest.approx(
-        float(case["share_depth_max"] - case["share_depth_min"])
+        float(case["share_depth_maximum"] - case["share_depth_minimum"])
     )
     assert float(case["depth_variation_ratio"]) == pytest.approx(
         float(case["depth_variation"]) / 0.1

@@ -19,12 +19,8 @@ import xarray as xr
 
 import ploughsim
 from ploughsim.studies import add_study_commands, towline_study
-from ploughsim.studies.towline import (
-    KINDS,
-    default_window,
-    termination_reason,
-    towline_changes,
-)
+from ploughsim.studies.case import termination_reason
+from ploughsim.studies.towline import KINDS, default_window, towline_changes
 
 EXAMPLE = Path(__file__).parent.parent / "examples" / "towline_comparison.toml"
 SHORT = {"solver.duration": 8.0, "solver.time_step": 0.02, "vessel.heave_period": 4.0}

@@ -106,6 +106,39 @@ class Scenario:
         """The deck as canonical JSON (sorted keys, SI values): what the hash is taken of."""
         return self._canonical
 
+    @classmethod
+    def from_canonical_json(cls, text: str, source: str | Path | None = None) -> Scenario:
+        """The scenario whose :attr:`canonical_json` is ``text``: its inverse.
+
+        This is how a study's worker rebuilds the base scenario it was sent as text.
+
+        Parameters
+        ----------
+        text
+            A deck as :attr:`canonical_json` writes it (presets merged, SI values).
+        source
+            Path of the deck file it came from; ``None`` or ``""`` for none.
+
+        Raises
+        ------
+        DeckError
+            If the text does not validate as a deck.
+        """
+        raw = json.loads(text)
+        # The presets are merged already: validating with their names would merge them
+        # again (and fail for a soil preset whose model the deck changed), so the names are
+        # put back after validation, to keep the scenario's identity (its sha256).
+        names = {section: raw[section].pop("preset", None) for section in _PRESET_SECTIONS}
+        deck = validate_raw(raw)
+        named = {
+            section: getattr(deck, section).model_copy(update={"preset": name})
+            for section, name in names.items()
+            if name is not None
+        }
+        if named:
+            deck = deck.model_copy(update=named)
+        return cls(deck, Path(source) if source else None)
+
     @property
     def sha256(self) -> str:
         """SHA-256 of :attr:`canonical_json`: identifies the scenario in results."""

@@ -23,10 +23,10 @@ import plotly.graph_objects as go
 import xarray as xr
 
 from ploughsim.output.axis_span import axis_span
+from ploughsim.output.sweep_layout import CASE_VARIABLES
 from ploughsim.report.figures import TEMPLATE, constant_axis
 from ploughsim.report.labels import display_unit, format_number
 from ploughsim.report.loading import json_attribute
-from ploughsim.studies.sweep import CASE_VARIABLES
 
 MAXIMUM_SLICES = 6
 FAILED_COLOUR = "#c0392b"

@@ -39,10 +39,10 @@ Metrics per case, over the measurement window:
 
 ``tow_force_mean``, ``tow_force_peak`` [N]
     Mean and largest towline tension at the bridle.
-``share_depth_mean``, ``share_depth_min``, ``share_depth_max`` [m]
+``share_depth_mean``, ``share_depth_minimum``, ``share_depth_maximum`` [m]
     Share tip depth below the local seabed.
 ``depth_variation`` [m]
-    ``share_depth_max - share_depth_min`` (peak to peak).
+    ``share_depth_maximum - share_depth_minimum`` (peak to peak).
 ``depth_variation_ratio`` [1]
     ``depth_variation / wave_height``.
 ``kinematic_depth_variation_ratio`` [1]
@@ -73,17 +73,13 @@ import numpy as np
 import xarray as xr
 
 from ploughsim.control.steering import skid_to_share_distance
-from ploughsim.deck.loader import Scenario, validate_raw
+from ploughsim.deck.loader import Scenario
 from ploughsim.model.assembly import PloughModel
-from ploughsim.simulation import simulate
 from ploughsim.steady import steady_state
 from ploughsim.studies import plots
-from ploughsim.studies.sweep import (
-    DATASET_FILENAME,
-    StudyRun,
-    SweepAxis,
-    _write_dataset,
-)
+from ploughsim.studies.case import base_scenario, completed_run
+from ploughsim.studies.metrics import TERMINATION_ATTRIBUTES, metric_attributes, window_metrics
+from ploughsim.studies.sweep import DATASET_FILENAME, StudyRun, SweepAxis, write_dataset
 
 STUDY = "sandwaves"
 DEFAULT_WAVELENGTH_RATIOS = (0.5, 1.0, 2.0, 5.0, 10.0)
@@ -95,34 +91,39 @@ DEFAULT_SETTLING_LENGTHS = 3.0
 FLAT_REFERENCE_FOLDER = "flat_reference"
 PLOT_FILES = ("depth_variation.png", "tow_force.png")
 
+#: Statistics of the run's quantities over the measurement window (shared names and units).
+WINDOW_METRICS = {
+    "tow_force": ("mean", "peak"),
+    "share_depth": ("mean", "minimum", "maximum", "range"),
+    "pitch": ("range",),
+}
+#: The study's name for the share depth's range: the response the study is about.
+DEPTH_VARIATION = "share_depth_range"
+
 #: Metrics of the flat run that are stored as ``flat_<name>``.
 FLAT_METRICS = (
     "tow_force_mean",
     "tow_force_peak",
     "share_depth_mean",
-    "share_depth_min",
-    "share_depth_max",
+    "share_depth_minimum",
+    "share_depth_maximum",
     "depth_variation",
     "pitch_range",
 )
 
+_WINDOW_ATTRIBUTES = metric_attributes(WINDOW_METRICS)
 OUTPUT_ATTRIBUTES = {
-    "tow_force_mean": {"units": "N", "long_name": "mean towline tension at the bridle"},
-    "tow_force_peak": {"units": "N", "long_name": "largest towline tension at the bridle"},
-    "share_depth_mean": {"units": "m", "long_name": "mean share depth below the local seabed"},
-    "share_depth_min": {"units": "m", "long_name": "smallest share depth"},
-    "share_depth_max": {"units": "m", "long_name": "largest share depth"},
-    "depth_variation": {"units": "m", "long_name": "share depth, largest minus smallest"},
+    **{name: attrs for name, attrs in _WINDOW_ATTRIBUTES.items() if name != DEPTH_VARIATION},
+    "depth_variation": _WINDOW_ATTRIBUTES[DEPTH_VARIATION],
     "depth_variation_ratio": {"units": "1", "long_name": "depth variation over wave height"},
     "kinematic_depth_variation_ratio": {
         "units": "1",
         "long_name": "first-order kinematic theory: depth variation over wave height",
     },
-    "pitch_range": {"units": "degree", "long_name": "body pitch, largest minus smallest"},
     "ride_out": {"units": "1", "long_name": "1 if the share left the soil during the run"},
     "ride_out_distance": {"units": "m", "long_name": "share travel at the first ride-out"},
     "window_length": {"units": "m", "long_name": "share travel inside the measurement window"},
-    "termination": {"long_name": "how the run ended"},
+    **TERMINATION_ATTRIBUTES,
 }
 
 
@@ -138,14 +139,6 @@ def kinematic_depth_variation_ratio(wavelength_ratio: float | np.ndarray) -> np.
     return np.abs(1.0 - response)
 
 
-def _scenario(deck_json: str, deck_source: str) -> Scenario:
-    """The base scenario from its canonical JSON, as a worker receives it."""
-    raw = json.loads(deck_json)
-    for section in ("plough", "soil"):
-        raw[section].pop("preset", None)  # presets are merged already (and null here)
-    return Scenario(validate_raw(raw), Path(deck_source) if deck_source else None)
-
-
 def _window_metrics(data: xr.Dataset, window_start: float, window_end: float) -> dict:
     tip_x = data["position"].values[:, 0]
     inside = (tip_x >= window_start) & (tip_x <= window_end)
@@ -153,19 +146,10 @@ def _window_metrics(data: xr.Dataset, window_start: float, window_end: float) ->
         raise RuntimeError(
             f"the share never reached the measurement window (x from {window_start:.3f} m)"
         )
-    depth = data["share_depth"].values[inside]
-    tow = data["tow_force"].values[inside]
-    pitch = data["pitch"].values[inside]
-    return {
-        "tow_force_mean": float(np.mean(tow)),
-        "tow_force_peak": float(np.max(tow)),
-        "share_depth_mean": float(np.mean(depth)),
-        "share_depth_min": float(np.min(depth)),
-        "share_depth_max": float(np.max(depth)),
-        "depth_variation": float(np.ptp(depth)),
-        "pitch_range": float(np.ptp(pitch)),
-        "window_length": float(tip_x[inside][-1] - tip_x[inside][0]),
-    }
+    metrics = window_metrics(data, WINDOW_METRICS, inside)
+    metrics["depth_variation"] = metrics.pop(DEPTH_VARIATION)
+    metrics["window_length"] = float(tip_x[inside][-1] - tip_x[inside][0])
+    return metrics
 
 
 def run_sandwaves_case(
@@ -204,7 +188,7 @@ def run_sandwaves_case(
     dict
         The metrics of the module docstring.
     """
-    base = _scenario(deck_json, deck_source)
+    base = base_scenario(deck_json, deck_source)
     height = float(point["wave_height"])
     ratio = float(point["wavelength_ratio"])
     wavelength = ratio * plough_length
@@ -229,9 +213,7 @@ def run_sandwaves_case(
             "solver.duration": 1.02 * (window_end - tip_start) / speed,
         }
     )
-    results = simulate(scenario)
-    if not results.completed:
-        raise RuntimeError(f"run did not complete: {results.termination}")
+    results = completed_run(scenario)
     metrics = _window_metrics(results.data, window_start, window_end)
     ride_outs = [e for e in json.loads(results.data.attrs["events"]) if e["kind"] == "ride_out"]
     metrics["ride_out"] = 1.0 if ride_outs else 0.0
@@ -357,7 +339,7 @@ def sandwave_study(
             "plot_files": ", ".join(PLOT_FILES),
         }
     )
-    _write_dataset(dataset, store / DATASET_FILENAME)
+    write_dataset(dataset, store / DATASET_FILENAME)
     write_sandwave_plots(dataset, store)
     return dataset
 

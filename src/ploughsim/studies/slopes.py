@@ -42,7 +42,6 @@ A case whose steady state cannot be found fails with the solver's message.
 from __future__ import annotations
 
 import functools
-import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -51,18 +50,14 @@ import numpy as np
 import xarray as xr
 
 from ploughsim.control.steering import skid_to_share_distance
-from ploughsim.deck.loader import Scenario, validate_raw
+from ploughsim.deck.loader import Scenario
 from ploughsim.model.assembly import PloughModel
 from ploughsim.results import SIDES
-from ploughsim.simulation import simulate
 from ploughsim.steady import steady_state
 from ploughsim.studies import plots
-from ploughsim.studies.sweep import (
-    DATASET_FILENAME,
-    StudyRun,
-    SweepAxis,
-    _write_dataset,
-)
+from ploughsim.studies.case import base_scenario, completed_run
+from ploughsim.studies.metrics import by_side, quantity_attributes
+from ploughsim.studies.sweep import DATASET_FILENAME, StudyRun, SweepAxis, write_dataset
 
 STUDY = "slopes"
 DIRECTIONS = ("longitudinal", "transverse")
@@ -71,31 +66,19 @@ DEFAULT_ANGLES = (-6.0, -3.0, 0.0, 3.0, 6.0)
 DEFAULT_RUN_LENGTHS = 3.0
 PLOT_FILES = ("slopes.png",)
 
-OUTPUT_ATTRIBUTES = {
-    "pitch": {"units": "degree", "long_name": "body pitch, nose up positive"},
-    "roll": {"units": "degree", "long_name": "body roll, port side up positive"},
-    "yaw": {"units": "degree", "long_name": "body heading, to port positive"},
-    "share_depth": {"units": "m", "long_name": "share tip depth below the seabed"},
-    "share_lateral_position": {"units": "m", "long_name": "share tip y, port positive"},
-    "tow_force": {"units": "N", "long_name": "towline tension at the bridle"},
-    "skid_normal_force": {"units": "N", "long_name": "seabed normal force on each skid shoe"},
-    "skid_arm_joint_force_magnitude": {
-        "units": "N",
-        "long_name": "magnitude of the force of each skid arm on the frame at its hinge",
-    },
-}
-
-
-def _scenario(deck_json: str, deck_source: str) -> Scenario:
-    """The base scenario from its canonical JSON, as a worker receives it."""
-    raw = json.loads(deck_json)
-    for section in ("plough", "soil"):
-        raw[section].pop("preset", None)  # presets are merged already (and null here)
-    return Scenario(validate_raw(raw), Path(deck_source) if deck_source else None)
-
-
-def _by_side(values) -> xr.DataArray:
-    return xr.DataArray(np.asarray(values, dtype=float), dims=("skid",), coords={"skid": SIDES})
+#: Steady values (or time-domain means) of these quantities, under the quantities' names.
+OUTPUT_ATTRIBUTES = quantity_attributes(
+    (
+        "pitch",
+        "roll",
+        "yaw",
+        "share_depth",
+        "share_lateral_position",
+        "tow_force",
+        "skid_normal_force",
+        "skid_arm_joint_force_magnitude",
+    )
+)
 
 
 def _steady_metrics(scenario: Scenario) -> dict:
@@ -107,8 +90,8 @@ def _steady_metrics(scenario: Scenario) -> dict:
         "share_depth": steady.share_depth,
         "share_lateral_position": float(steady.coordinates[1]),
         "tow_force": steady.tow_force,
-        "skid_normal_force": _by_side(steady.skid_normal_force),
-        "skid_arm_joint_force_magnitude": _by_side(
+        "skid_normal_force": by_side(steady.skid_normal_force),
+        "skid_arm_joint_force_magnitude": by_side(
             np.linalg.norm(steady.skid_arm_joint_force, axis=1)
         ),
     }
@@ -116,9 +99,7 @@ def _steady_metrics(scenario: Scenario) -> dict:
 
 def _time_domain_metrics(scenario: Scenario, run_length: float) -> dict:
     duration = run_length / scenario.deck.vessel.speed
-    results = simulate(scenario.with_changes({"solver.duration": duration}))
-    if not results.completed:
-        raise RuntimeError(f"run did not complete: {results.termination}")
+    results = completed_run(scenario.with_changes({"solver.duration": duration}))
     window = results.steady_window()
     joint = np.sqrt((window["skid_arm_joint_force"] ** 2).sum("component"))
     metrics = {
@@ -126,8 +107,8 @@ def _time_domain_metrics(scenario: Scenario, run_length: float) -> dict:
         for name in ("pitch", "roll", "yaw", "share_depth", "tow_force")
     }
     metrics["share_lateral_position"] = float(window["position"].sel(component="y").mean())
-    metrics["skid_normal_force"] = _by_side(window["skid_normal_force"].mean("time").values)
-    metrics["skid_arm_joint_force_magnitude"] = _by_side(joint.mean("time").values)
+    metrics["skid_normal_force"] = by_side(window["skid_normal_force"].mean("time").values)
+    metrics["skid_arm_joint_force_magnitude"] = by_side(joint.mean("time").values)
     return metrics
 
 
@@ -155,7 +136,7 @@ def run_slopes_case(
     direction = str(point["slope_direction"])
     if direction not in DIRECTIONS:
         raise ValueError(f"slope_direction must be one of {DIRECTIONS}, got {direction!r}")
-    scenario = _scenario(deck_json, deck_source).with_changes(
+    scenario = base_scenario(deck_json, deck_source).with_changes(
         {
             # kind = "flat" refuses a slope; the kind is optional and only a check.
             "seabed.kind": None,
@@ -259,7 +240,7 @@ def slopes_study(
             "plot_files": ", ".join(PLOT_FILES),
         }
     )
-    _write_dataset(dataset, store / DATASET_FILENAME)
+    write_dataset(dataset, store / DATASET_FILENAME)
     write_slopes_plots(dataset, store)
     return dataset
 

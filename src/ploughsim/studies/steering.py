@@ -55,7 +55,6 @@ A run that does not complete (divergence) raises, so its case is marked failed.
 from __future__ import annotations
 
 import functools
-import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -64,17 +63,12 @@ import numpy as np
 import xarray as xr
 
 from ploughsim.control.steering import skid_to_share_distance
-from ploughsim.deck.loader import Scenario, validate_raw
+from ploughsim.deck.loader import Scenario
 from ploughsim.model.assembly import PloughModel
-from ploughsim.results import SIDES
-from ploughsim.simulation import simulate
 from ploughsim.studies import plots
-from ploughsim.studies.sweep import (
-    DATASET_FILENAME,
-    StudyRun,
-    SweepAxis,
-    _write_dataset,
-)
+from ploughsim.studies.case import base_scenario, completed_run
+from ploughsim.studies.metrics import TERMINATION_ATTRIBUTES, by_side, window_metrics
+from ploughsim.studies.sweep import DATASET_FILENAME, StudyRun, SweepAxis, write_dataset
 
 STUDY = "steering"
 DEFAULT_ANGLES = (-8.0, -4.0, 0.0, 4.0, 8.0)
@@ -108,7 +102,7 @@ OUTPUT_ATTRIBUTES = {
         "long_name": "mean sideways seabed force on each skid shoe over the last quarter",
     },
     "tow_force_mean": {"units": "N", "long_name": "mean tow force over the last quarter"},
-    "termination": {"long_name": "how the run ended"},
+    **TERMINATION_ATTRIBUTES,
 }
 DERIVED_ATTRIBUTES = {
     "steering_offset": {
@@ -130,14 +124,6 @@ DERIVED_ATTRIBUTES = {
 STEER_AFTER = 0.5
 
 
-def _scenario(deck_json: str, deck_source: str) -> Scenario:
-    """The base scenario from its canonical JSON, as a worker receives it."""
-    raw = json.loads(deck_json)
-    for section in ("plough", "soil"):
-        raw[section].pop("preset", None)  # presets are merged already (and null here)
-    return Scenario(validate_raw(raw), Path(deck_source) if deck_source else None)
-
-
 def settling_distance(distance: np.ndarray, drift_rate: np.ndarray, final_rate: float) -> float:
     """Travel after which ``drift_rate`` stays in the band about ``final_rate`` [m].
 
@@ -154,8 +140,7 @@ def settling_distance(distance: np.ndarray, drift_rate: np.ndarray, final_rate: 
 
 
 def _mean_by_side(window: xr.Dataset, name: str, dim: str) -> xr.DataArray:
-    values = window[name].mean("time").values
-    return xr.DataArray(values, dims=(dim,), coords={dim: SIDES})
+    return by_side(window[name].mean("time").values, dim)
 
 
 def run_steering_case(point: dict, deck_json: str, deck_source: str, *, run_length: float):
@@ -170,7 +155,7 @@ def run_steering_case(point: dict, deck_json: str, deck_source: str, *, run_leng
     run_length
         Share travel of the run [m]; the duration is this over the tow speed.
     """
-    base = _scenario(deck_json, deck_source)
+    base = base_scenario(deck_json, deck_source)
     tow_point = list(base.deck.plough.body.tow_point)
     tow_point[1] += float(point["bridle_offset"])
     # start straight and steer at the steering cylinders' rate after a short stretch: the
@@ -185,9 +170,7 @@ def run_steering_case(point: dict, deck_json: str, deck_source: str, *, run_leng
             "solver.duration": run_length / base.deck.vessel.speed,
         }
     )
-    results = simulate(scenario)
-    if not results.completed:
-        raise RuntimeError(f"run did not complete: {results.termination}")
+    results = completed_run(scenario)
     data = results.data
     tip_x, tip_y = data["position"].values[:, 0], data["position"].values[:, 1]
     distance = data["distance"].values
@@ -208,7 +191,7 @@ def run_steering_case(point: dict, deck_json: str, deck_source: str, *, run_leng
             window, "steering_cylinder_force", "steering_cylinder"
         ),
         "skid_lateral_force": _mean_by_side(window, "skid_lateral_force", "skid"),
-        "tow_force_mean": float(window["tow_force"].mean()),
+        **window_metrics(window, {"tow_force": ("mean",)}),
         "termination": results.termination,
     }
 
@@ -307,7 +290,7 @@ def steering_study(
             "plot_files": ", ".join(PLOT_FILES),
         }
     )
-    _write_dataset(dataset, store / DATASET_FILENAME)
+    write_dataset(dataset, store / DATASET_FILENAME)
     write_steering_plots(dataset, store)
     return dataset
 

@@ -57,6 +57,7 @@ import numpy as np
 import xarray as xr
 
 from ploughsim.output.atomic import FILE_MODE, write_text_atomically
+from ploughsim.output.sweep_layout import CASE_VARIABLES
 from ploughsim.output.writers import json_safe, netcdf_safe_attributes, write_netcdf
 from ploughsim.version import __version__
 
@@ -65,8 +66,6 @@ CASES_FOLDER = "cases"
 #: waits 80 % before it kills the process [s].
 WORKER_EXIT_TIMEOUT = 60.0
 DATASET_FILENAME = "sweep.nc"
-#: Per-case variables of the Dataset; case functions may not use these output names.
-CASE_VARIABLES = ("status", "failure_reason", "wall_time")
 
 #: Dataset attributes set by the sweep itself; ``provenance`` may not set them.
 BUILT_IN_ATTRIBUTES = (
@@ -477,7 +476,7 @@ def _assemble(axes, records, output_attributes) -> xr.Dataset:
     return xr.Dataset(data_vars, coords)
 
 
-def _write_dataset(dataset: xr.Dataset, path: Path) -> None:
+def write_dataset(dataset: xr.Dataset, path: Path) -> None:
     """Write NetCDF to a temporary sibling and rename it onto ``path``."""
     # netCDF4 needs a file name, not a stream, so atomic_file's handle cannot be used.
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -617,7 +616,7 @@ def run_sweep(
     # Converted once here so that the returned Dataset equals the file read back.
     attrs = {"title": "ploughsim parameter sweep", **provenance, **built_in}
     dataset.attrs = netcdf_safe_attributes(attrs)
-    _write_dataset(dataset, store / DATASET_FILENAME)
+    write_dataset(dataset, store / DATASET_FILENAME)
     return dataset
 
 

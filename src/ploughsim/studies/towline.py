@@ -93,26 +93,21 @@ from __future__ import annotations
 import csv
 import functools
 import io
-import json
 import math
-import re
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from ploughsim.deck.loader import Scenario, validate_raw
+from ploughsim.deck.loader import Scenario
 from ploughsim.model.geometry import STANDARD_GRAVITY
 from ploughsim.output.atomic import write_text_atomically
-from ploughsim.simulation import simulate
 from ploughsim.studies import plots
-from ploughsim.studies.sweep import (
-    DATASET_FILENAME,
-    StudyRun,
-    SweepAxis,
-    _write_dataset,
-)
+from ploughsim.studies.case import base_scenario, completed_run
+from ploughsim.studies.metrics import TERMINATION_ATTRIBUTES, metric_attributes, window_metrics
+from ploughsim.studies.sweep import DATASET_FILENAME, StudyRun, SweepAxis, write_dataset
+from ploughsim.studies.table import results_table
 
 STUDY = "towline"
 KINDS = ("rigid", "elastic", "catenary", "dynamic")
@@ -144,32 +139,23 @@ RELATIVE_METRICS = (
     "tow_force_vessel_peak",
 )
 
+#: Statistics of the run's quantities over the measurement window (shared names and units).
+WINDOW_METRICS = {
+    "tow_force": ("mean", "peak", "minimum", "std"),
+    "tow_force_vessel": ("mean", "peak", "std"),
+    "share_depth": ("mean", "minimum", "maximum", "range"),
+    "pitch": ("range",),
+}
+
 OUTPUT_ATTRIBUTES = {
-    "tow_force_mean": {"units": "N", "long_name": "mean line tension at the bridle"},
-    "tow_force_peak": {"units": "N", "long_name": "largest line tension at the bridle"},
-    "tow_force_minimum": {"units": "N", "long_name": "smallest line tension at the bridle"},
-    "tow_force_std": {
-        "units": "N",
-        "long_name": "standard deviation of the line tension at the bridle",
-    },
-    "tow_force_vessel_mean": {"units": "N", "long_name": "mean line tension at the vessel"},
-    "tow_force_vessel_peak": {"units": "N", "long_name": "largest line tension at the vessel"},
-    "tow_force_vessel_std": {
-        "units": "N",
-        "long_name": "standard deviation of the line tension at the vessel",
-    },
-    "share_depth_mean": {"units": "m", "long_name": "mean share depth below the seabed"},
-    "share_depth_minimum": {"units": "m", "long_name": "smallest share depth"},
-    "share_depth_maximum": {"units": "m", "long_name": "largest share depth"},
-    "share_depth_range": {"units": "m", "long_name": "share depth, largest minus smallest"},
-    "pitch_range": {"units": "degree", "long_name": "body pitch, largest minus smallest"},
+    **metric_attributes(WINDOW_METRICS),
     "steady_tow_force": {"units": "N", "long_name": "tow force of the steady start"},
     "submerged_weight_per_length": {
         "units": "N m-1",
         "long_name": "submerged weight per length of the case's line (0: weightless)",
     },
     "derived_towline_keys": {"long_name": "towline keys derived by the study, with values"},
-    "termination": {"long_name": "how the run ended"},
+    **TERMINATION_ATTRIBUTES,
 }
 
 
@@ -319,7 +305,7 @@ def default_window(duration: float, heave_period: float) -> float:
     return periods * heave_period
 
 
-def window_metrics(data: xr.Dataset, window: float) -> dict:
+def end_window_metrics(data: xr.Dataset, window: float) -> dict:
     """The tow-force, share-depth and pitch metrics (module docstring) over the window.
 
     Parameters
@@ -332,51 +318,10 @@ def window_metrics(data: xr.Dataset, window: float) -> dict:
     time = data["time"].values
     if time.size == 0:
         raise RuntimeError("the run recorded no steps")
-    inside = time >= time[-1] - window - 1e-9
-    tow = data["tow_force"].values[inside]
-    vessel = data["tow_force_vessel"].values[inside]
-    depth = data["share_depth"].values[inside]
-    pitch = data["pitch"].values[inside]
-    return {
-        "tow_force_mean": float(np.mean(tow)),
-        "tow_force_peak": float(np.max(tow)),
-        "tow_force_minimum": float(np.min(tow)),
-        "tow_force_std": float(np.std(tow)),
-        "tow_force_vessel_mean": float(np.mean(vessel)),
-        "tow_force_vessel_peak": float(np.max(vessel)),
-        "tow_force_vessel_std": float(np.std(vessel)),
-        "share_depth_mean": float(np.mean(depth)),
-        "share_depth_minimum": float(np.min(depth)),
-        "share_depth_maximum": float(np.max(depth)),
-        "share_depth_range": float(np.ptp(depth)),
-        "pitch_range": float(np.ptp(pitch)),
-    }
-
-
-_EXCEPTION_LINE = re.compile(r"^\s*(\w+(Error|Exception)): .+$", re.MULTILINE)
-
-
-def termination_reason(termination: str) -> str:
-    """A run's termination with the exception line it holds, if any, moved to the front.
-
-    The engine reports a failing force law as ``"diverged: engine stopped: Error in Python
-    USER FUNCTION ...:\\nValueError: <message>\\n..."``; the table shows first lines only.
-    """
-    match = _EXCEPTION_LINE.search(termination)
-    if match is None:
-        return termination
-    return f"{match.group(0).strip()}\n(termination: {termination})"
+    return window_metrics(data, WINDOW_METRICS, time >= time[-1] - window - 1e-9)
 
 
 # --- one case --------------------------------------------------------------------------------
-
-
-def _scenario(deck_json: str, deck_source: str) -> Scenario:
-    """The base scenario from its canonical JSON, as a worker receives it."""
-    raw = json.loads(deck_json)
-    for section in ("plough", "soil"):
-        raw[section].pop("preset", None)  # presets are merged already (and null here)
-    return Scenario(validate_raw(raw), Path(deck_source) if deck_source else None)
 
 
 def run_towline_case(
@@ -402,7 +347,7 @@ def run_towline_case(
     RuntimeError
         If the run does not complete.
     """
-    base = _scenario(deck_json, deck_source)
+    base = base_scenario(deck_json, deck_source)
     deck = base.deck
     changes, derived = towline_changes(
         deck.towline, deck.seabed.water_density, str(point["towline_kind"])
@@ -414,10 +359,8 @@ def run_towline_case(
             "solver.duration": float(duration),
         }
     )
-    results = simulate(scenario)
-    if not results.completed:
-        raise RuntimeError(f"run did not complete: {termination_reason(results.termination)}")
-    metrics = window_metrics(results.data, window)
+    results = completed_run(scenario)
+    metrics = end_window_metrics(results.data, window)
     metrics["steady_tow_force"] = float(results.steady.tow_force)
     metrics["submerged_weight_per_length"] = case_submerged_weight(scenario)
     metrics["derived_towline_keys"] = derived
@@ -533,7 +476,7 @@ def towline_study(
             "plot_files": ", ".join((*PLOT_FILES, CSV_FILE, TABLE_FILE)),
         }
     )
-    _write_dataset(dataset, store / DATASET_FILENAME)
+    write_dataset(dataset, store / DATASET_FILENAME)
     write_towline_table(dataset, store)
     write_towline_plots(dataset, store)
     return dataset
@@ -585,8 +528,6 @@ def write_towline_table(dataset: xr.Dataset, folder: str | Path) -> list[Path]:
     ``failure_reason`` (first line), then the metrics of :data:`CSV_METRICS` present in
     the Dataset, headed ``name [units]``, and ``derived_towline_keys``.
     """
-    from ploughsim.studies.cli import results_table
-
     folder = Path(folder)
     names = [name for name in CSV_METRICS if name in dataset]
     extra = [name for name in ("derived_towline_keys",) if name in dataset]
