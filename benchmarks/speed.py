@@ -1,7 +1,7 @@
 """Speed of the flat-seabed example: simulated seconds per wall second, and the ratio of
 the full model's wall time to the bare Exudyn system (same bodies, joints, cylinders and
 steps; linear springs at the contact points and constant loads instead of the force
-laws), both measured in this one run.
+laws, :mod:`bare_engine`), both measured in this one run.
 
     .venv/bin/python benchmarks/speed.py [simulated_seconds]
 """
@@ -11,8 +11,10 @@ from __future__ import annotations
 import sys
 import time
 
+from bare_engine import BareExudynPlough
+
 import ploughsim
-from ploughsim.engine.exudyn_adapter import EngineSettings, ExudynPlough
+from ploughsim.engine.exudyn_adapter import EngineSettings
 from ploughsim.model.assembly import PloughModel
 
 
@@ -29,15 +31,7 @@ def main(duration: float = 30.0) -> None:
     model = PloughModel.from_scenario(scenario)
     steady = ploughsim.steady_state(scenario, model)
     settings = EngineSettings(deck.solver.time_step, duration, deck.solver.spectral_radius, 100.0)
-    bare = ExudynPlough(
-        model,
-        steady.coordinates,
-        (steady.depth_cylinder_command,) * 2,
-        steady.vessel_position,
-        lambda x, y: 0.0,
-        settings,
-        bare=steady,
-    )
+    bare = BareExudynPlough(model, steady, settings)
     start = time.perf_counter()
     bare.run(lambda state: True)
     bare_wall = time.perf_counter() - start

@@ -166,7 +166,6 @@ class ExudynPlough:
         vessel_start,
         floor,
         settings,
-        bare=None,
         vessel_motion=None,
     ):
         from ploughsim.model.geometry import configuration
@@ -189,8 +188,12 @@ class ExudynPlough:
         self.system_container = exu.SystemContainer()
         mbs = self.mbs = self.system_container.AddSystem()
         ground = mbs.AddObject(ObjectGround())
-        ground_rigid = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground, localPosition=[0, 0, 0]))
-        ground_point = mbs.AddMarker(MarkerBodyPosition(bodyNumber=ground, localPosition=[0, 0, 0]))
+        self.ground_rigid = mbs.AddMarker(
+            MarkerBodyRigid(bodyNumber=ground, localPosition=[0, 0, 0])
+        )
+        self.ground_point = mbs.AddMarker(
+            MarkerBodyPosition(bodyNumber=ground, localPosition=[0, 0, 0])
+        )
 
         start = configuration(geometry, np.asarray(initial, float))
         poses = start.poses
@@ -213,17 +216,7 @@ class ExudynPlough:
             self.bodies.append(body)
             self.nodes.append(mbs.GetObject(body)["nodeNumber"])
         body, frame, arm_port, arm_starboard, *shoes = self.bodies
-
-        def rigid_marker(owner, local, rotation=None):
-            if rotation is None:
-                return mbs.AddMarker(MarkerBodyRigid(bodyNumber=owner, localPosition=list(local)))
-            # a joint frame turned against the body (Exudyn 1.12.244+: the marker's localHT
-            # replaces the joints' deprecated rotationMarker0/1)
-            frame = exu.HT(rotation=np.asarray(rotation).tolist(), translation=list(local))
-            return mbs.AddMarker(MarkerBodyRigid(bodyNumber=owner, localHT=frame))
-
-        def point_marker(owner, local):
-            return mbs.AddMarker(MarkerBodyPosition(bodyNumber=owner, localPosition=list(local)))
+        rigid_marker, point_marker = self.rigid_marker, self.point_marker
 
         def add_cylinder(first, second, cylinder, commanded_length):
             # A servo-held cylinder: Exudyn's spring-damper with the command as rest length.
@@ -275,10 +268,40 @@ class ExudynPlough:
             for side, command in enumerate(self.steering_cylinder_commands)
         ]
 
-        if bare is not None:
-            self._add_bare_loads(bare, start, ground_point, point_marker)
-            mbs.Assemble()
-            return
+        self.add_loads(start, floor)
+        mbs.Assemble()
+
+    def rigid_marker(self, owner: int, local, rotation=None) -> int:
+        """A rigid marker on body ``owner`` at ``local`` [m], turned by ``rotation``."""
+        if rotation is None:
+            return self.mbs.AddMarker(MarkerBodyRigid(bodyNumber=owner, localPosition=list(local)))
+        # a joint frame turned against the body (Exudyn 1.12.244+: the marker's localHT
+        # replaces the joints' deprecated rotationMarker0/1)
+        frame = exu.HT(rotation=np.asarray(rotation).tolist(), translation=list(local))
+        return self.mbs.AddMarker(MarkerBodyRigid(bodyNumber=owner, localHT=frame))
+
+    def point_marker(self, owner: int, local) -> int:
+        """A position marker on body ``owner`` at ``local`` [m] (body frame)."""
+        return self.mbs.AddMarker(MarkerBodyPosition(bodyNumber=owner, localPosition=list(local)))
+
+    def add_loads(self, start: Configuration, floor) -> None:
+        """The force laws: shoe contacts, heel and share with the soil, and the towline.
+
+        Called once by the constructor after the bodies, joints and cylinders, before the
+        system is assembled. A benchmark replaces it with engine-native loads to time the
+        bare system (benchmarks/bare_engine.py).
+
+        Parameters
+        ----------
+        start
+            The starting configuration of the bodies.
+        floor
+            Trench floor elevation function ``floor(x, y)`` used by the heel contact.
+        """
+        mbs, model, geometry = self.mbs, self.model, self.model.geometry
+        body, shoes = self.bodies[0], self.bodies[4:]
+        ground_rigid, ground_point = self.ground_rigid, self.ground_point
+        rigid_marker, point_marker = self.rigid_marker, self.point_marker
         zero6 = np.zeros((6, 6))
         for side, shoe in enumerate(shoes):
             mbs.AddObject(
@@ -320,7 +343,6 @@ class ExudynPlough:
                 springForceUserFunction=towline_force,
             )
         )
-        mbs.Assemble()
 
     def _add_shoe_pin(self, arm, shoe, pin, rigid_marker) -> int:
         """The shoe's pin on its arm: a revolute joint with pitch stops, or a rigid mount.
@@ -347,56 +369,6 @@ class ExudynPlough:
             )
         )
         return joint
-
-    def _add_bare_loads(self, steady, start, ground_point, point_marker) -> None:
-        """Benchmark reference: the same bodies and joints with engine-native loads only.
-
-        Linear springs at every contact point (stiffness and damping of the real
-        contacts, pre-loaded to the steady normal force so the plough stays upright, and
-        travelling with the plough) and constant share and tow forces; no user function.
-        """
-        mbs, geometry, model = self.mbs, self.model.geometry, self.model
-        from exudyn.utilities import LoadForceVector
-
-        owners = [
-            (self.bodies[4 + side], geometry.shoe_points[side], model.shoes[side])
-            for side in range(2)
-        ]
-        owners.append((self.bodies[0], geometry.heel_points, model.heel_and_share))
-        poses = [start.shoes[0], start.shoes[1], start.body]
-        normal_forces = [*steady.skid_normal_force, steady.heel_normal_force]
-        for (owner, points, element), pose, normal in zip(
-            owners, poses, normal_forces, strict=True
-        ):
-            count = len(points)
-            stiffness = (
-                element.stiffness if hasattr(element, "stiffness") else element.heel_stiffness
-            ) / count
-            damping = (
-                element.damping if hasattr(element, "damping") else element.heel_damping
-            ) / count
-            for local in points:
-                anchor = pose.point(local)
-                marker = point_marker(owner, local)
-                # Springs in y and z only (a spring in x would hold the plough back); with
-                # constant drag this keeps the stiffness structure of the real contacts.
-                mbs.AddObject(
-                    ObjectConnectorCartesianSpringDamper(
-                        markerNumbers=[ground_point, marker],
-                        stiffness=[0.0, stiffness, stiffness],
-                        damping=[0.0, damping, damping],
-                        offset=[0.0, anchor[1], anchor[2] + normal / count / stiffness],
-                    )
-                )
-        share_marker = mbs.AddMarker(
-            MarkerBodyPosition(bodyNumber=self.bodies[0], localPosition=[0, 0, 0])
-        )
-        tow_marker = mbs.AddMarker(
-            MarkerBodyPosition(bodyNumber=self.bodies[0], localPosition=list(geometry.tow_point))
-        )
-        tow = np.asarray(steady.tow_force_vector)
-        mbs.AddLoad(LoadForceVector(markerNumber=tow_marker, loadVector=list(tow)))
-        mbs.AddLoad(LoadForceVector(markerNumber=share_marker, loadVector=[-tow[0], 0.0, 0.0]))
 
     def set_depth_cylinder_commands(self, lengths: tuple[float, float]) -> None:
         """Commanded depth-cylinder lengths (port, starboard) from the next step on [m]."""
