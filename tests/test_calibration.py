@@ -1,7 +1,7 @@
 """Calibration of soil coefficients and friction against tow logs.
 
 The synthetic logs are generated here with the lumped steady balance written out by hand
-(towforce-notes 1.1 and 1.3),
+(docs/references.md#force-balance and 1.3),
 
     T = F_h + mu (W' + F_v),  F_h = G_s gamma' D^3 + (1/F_Darcy + 1/F_cap)^-1,  F_v = r F_h,
 

@@ -1,6 +1,6 @@
 """Steady towing on slopes against hand statics.
 
-Along a slope alpha the global force balance of towforce-notes 1.1 holds with the bed
+Along a slope alpha the global force balance of docs/references.md#force-balance holds with the bed
 reactions along the bed normal (see the test's docstring). Across a slope beta the plough
 rolls with the bed and the downhill skid carries more, mirror-symmetrically.
 """

@@ -42,7 +42,8 @@ def parse(argv: list[str]) -> argparse.Namespace:
 
 def test_kinematic_theory_matches_the_notes_table():
     ratios = np.array([0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0])
-    table = np.array([1.00, 0.99, 1.13, 0.84, 0.47, 0.17, 0.05])  # towforce-notes 2.2
+    # docs/references.md#plough-kinematics
+    table = np.array([1.00, 0.99, 1.13, 0.84, 0.47, 0.17, 0.05])
     assert kinematic_depth_variation_ratio(ratios) == pytest.approx(table, abs=0.006)
 
 

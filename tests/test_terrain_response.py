@@ -1,7 +1,7 @@
 """Depth response of the whole plough to bed features, against the first-order kinematics.
 
-Independent reference (towforce-notes 2.2, a reconstruction [D]): the share tip moves
-along its base, which the skids tilt, so the tip elevation is a first-order lag with
+Independent reference (docs/references.md#plough-kinematics, a reconstruction [D]): the
+share tip moves along its base, which the skids tilt, so the tip elevation is a first-order lag with
 relaxation length L (skid to share) of the bed one plough length ahead,
 
 .. math:: \\frac{dz_t}{dx} = \\frac{\\eta(x + L) - z_t - D_0}{L},

@@ -3,7 +3,7 @@
 A flat rectangular blade (vertical trench walls, no mouldboard, no side crescents) in
 uniform sand without the rate term gives Reece's 2-D force times the width, with the McKyes-Ali
 weight factor minimised here by a brute-force scan written in this file. In steady
-towing with a horizontal towline the lumped balance of towforce-notes 1.1,
+towing with a horizontal towline the lumped balance of docs/references.md#force-balance,
 :math:`T = F_h + \\mu (W' + F_v)`, must then hold for the whole multibody model.
 """
 

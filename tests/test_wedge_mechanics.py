@@ -212,7 +212,8 @@ def test_rough_vertical_wall_is_coulomb(phi_degrees, delta_degrees):
     assert solution.vertical_force == pytest.approx(horizontal * math.tan(delta), rel=1e-8)
 
 
-# alpha, phi, beta*, N_gamma, N_gamma sin(alpha + delta): towforce notes 1.2, delta = 2/3 phi
+# alpha, phi, beta*, N_gamma, N_gamma sin(alpha + delta): docs/references.md#wedge-theory,
+# delta = 2/3 phi
 NOTES_TABLE = [
     (30, 30, 36.0, 1.58, 1.21),
     (30, 35, 33.5, 1.78, 1.42),

@@ -9,7 +9,7 @@ def steady_with_horizontal_towline(scenario, iterations: int = 3):
     """Raise the vessel tow point to the bridle until the towline is horizontal.
 
     Returns the adjusted scenario and its steady state. A horizontal towline makes the
-    lumped balance of towforce-notes 1.1 exact: :math:`T = F_h + \\mu (W' + F_v)`.
+    lumped balance of docs/references.md#force-balance exact: :math:`T = F_h + \\mu (W' + F_v)`.
     """
     for _ in range(iterations):
         steady = ploughsim.steady_state(scenario)

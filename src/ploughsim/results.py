@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ploughsim.references import references_text
 from ploughsim.version import __version__
 
 SIDES = ["port", "starboard"]
@@ -255,7 +256,8 @@ def dataset_attributes(scenario, events, termination, settings) -> dict:
         "created": datetime.now(UTC).isoformat(timespec="seconds"),
         "events": json.dumps(events),
         "termination": termination,
-        "references": "Cathie & Wintgens 2001 (OTC 13143); shared/reference/towforce-notes.md",
+        # the laws this run used, not every law the code has
+        "references": references_text(deck.soil.model, deck.towline.kind),
         "Conventions": "CF-1.8",
     }
 

@@ -1,7 +1,7 @@
 r"""The lumped tow-force balance, its least-squares fit to a tow log, and the result.
 
 A tow log is a table of steady tow records (share depth, speed, tow force). The model
-fitted to it is the lumped steady force balance of towforce-notes section 1.1 with a
+fitted to it is the lumped steady force balance of docs/references.md#force-balance with a
 horizontal towline (:math:`\psi = 0`):
 
 .. math:: T = F_h(D, V; \theta) + \mu\,\big(W' + F_v(D, V; \theta)\big)
@@ -52,7 +52,7 @@ Assumptions
 
 References
 ----------
-* towforce-notes (``shared/reference/towforce-notes.md``) sections 1.1, 1.3 and 1.5.
+* docs/references.md: #force-balance, #sand-tow-force and #clay-tow-force.
 * Cathie, D. N. and Wintgens, J.-F. (2001) Pipeline trenching using plows: performance and
   geotechnical hazards. OTC 13143.
 * Bates, D. M. and Watts, D. G. (1988) *Nonlinear Regression Analysis and Its

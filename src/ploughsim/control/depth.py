@@ -55,8 +55,8 @@ These limits are passed to the PID as output bounds, so its anti-windup (back-ca
 by default) sees them.
 
 References: Åström, K. J. and Murray, R. M. (2021) *Feedback Systems*, 2nd ed., chapter
-'PID Control' (feed-forward plus PID, anti-windup); towforce-notes §2.1 (skids set the depth of a
-long-beam plough).
+'PID Control' (feed-forward plus PID, anti-windup); docs/references.md#plough-kinematics
+(skids set the depth of a long-beam plough).
 """
 
 from __future__ import annotations
@@ -257,7 +257,7 @@ class DepthControllerParameters:
         PID on the depth error; output is a depth-setting correction [m], so ``kp`` is
         dimensionless and ``ki`` in 1/s. Tuning: the share follows a change of setting
         as a first-order lag of relaxation length :math:`L` (skid-to-share distance,
-        towforce-notes §2.2), i.e. time constant :math:`\\tau = L/v`; with the
+        docs/references.md#plough-kinematics), i.e. time constant :math:`\\tau = L/v`; with the
         correction acting one to one on the steady depth, a PI gives the closed loop
         :math:`\\tau s^2 + (1 + k_p) s + k_i = 0`, critically damped for
         :math:`k_i = (1 + k_p)^2 / (4\\tau)`.

@@ -9,8 +9,8 @@ law below has the signs it has:
   +x towards +y (port).
 * The frame carries the skid hinges and the skids are **ahead of the share**: in the
   pipeline-plough preset the pivot and hinges are at x = 16.5 m and the shoe centres at
-  x = 18.95 m of the body frame, whose origin is the share tip (towforce-notes §2.1: long
-  beam, skids at the front, share at the rear).
+  x = 18.95 m of the body frame, whose origin is the share tip
+  (docs/references.md#plough-kinematics: long beam, skids at the front, share at the rear).
 * The shoes resist sliding across themselves more than along (``friction_coefficient``
   along, ``lateral_friction_coefficient`` across, in the arm's own heading, which is the
   frame's: :class:`ploughsim.model.body_loads.ShoeContact`), so a frame yawed to port

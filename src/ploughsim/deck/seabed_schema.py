@@ -45,7 +45,7 @@ A complete example::
 ``kind`` ("flat", "slope" or "terrain") is optional and kept for older decks: it only
 checks that a ``"flat"`` bed has zero slopes. The other terms are accepted with any kind
 ("flat" describes the plane, not the bedforms on it). Sandwave ``height`` above 0.2 times
-the wavelength is refused: natural sandwaves are far flatter (towforce-notes §2.5: 3-15 m
+the wavelength is refused: natural sandwaves are far flatter (docs/references.md#bedforms: 3-15 m
 on 30-500 m), and steeper is a different feature. A file's elevation is positive up (a
 NetCDF ``depth`` or a ``depth`` column is positive down and converted); ``elevation_offset``
 brings the file's datum to the deck's z = 0, e.g. ``elevation_offset = water_depth`` for a

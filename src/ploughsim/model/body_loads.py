@@ -158,7 +158,7 @@ class HeelAndShare:
     :math:`D = h(x_t, y_t) - z_t`. The forward resistance acts against the horizontal
     heading, the vertical force downward, and both act on the share face at
     :math:`D/3` above the tip (resultant of a passive pressure growing linearly with depth,
-    towforce-notes 2.3), unless the soil model gives its own line of action (the
+    docs/references.md#ride-out), unless the soil model gives its own line of action (the
     wedge-mechanics model does: ``ShareResistance.centre_of_pressure``). Sideways, the
     share resists slip with
     :math:`F_y = -C_{lat} v_y / \sqrt{v_x^2 + v_y^2 + v_\epsilon^2}`.

@@ -9,26 +9,26 @@ arises from the skid and heel contacts (see :mod:`ploughsim.model.contact`).
 Models
 ------
 ``sand_cathie_wintgens``
-    Form of Cathie & Wintgens (2001, OTC 13143), as recorded in
-    ``shared/reference/towforce-notes.md`` section 1.3 [K: recalled, coefficients not
-    published there]:
+    Form of Cathie & Wintgens (2001, OTC 13143), as described in
+    docs/references.md#sand-tow-force [K: recalled, coefficients not published there]:
 
     .. math:: F_s = G_s\,\gamma' D^3, \qquad
               F_d = \left(F_{Darcy}^{-1} + F_{cap}^{-1}\right)^{-1},\quad
               F_{Darcy} = G_d\,\gamma_w \frac{V}{k} D^3,\quad
               F_{cap} = G_{cav}\,\gamma_w (z_w + 10.3)\,D^2
 
-    The harmonic blend with a cavitation cap is the notes' proposal (section 1.4 [D],
-    after Miedema's cavitation limit and Coyne & Lewis 1999). Onshore (dry soil) the
+    The harmonic blend with a cavitation cap is our proposal
+    (docs/references.md#rate-term [D], after Miedema's cavitation limit and Coyne & Lewis
+    1999). Onshore (dry soil) the
     rate term is zero and :math:`\gamma'` is replaced by the dry unit weight.
 ``clay_undrained``
     :math:`F = G_c\,s_u D^2\,[1 + \lambda \log_{10}(\max(V, V_{ref})/V_{ref})]`
-    (towforce-notes 1.5 [K]); no drainage rate term, the strain-rate factor is the
-    only speed effect ("mostly independent of speed", OES [V]).
+    (docs/references.md#clay-tow-force [K]); no drainage rate term, the strain-rate factor
+    is the only speed effect ("mostly independent of speed", OES [V]).
 
 Validity: steady ploughing, speeds below about 1 m/s (soil inertia negligible,
-towforce-notes 1.2), depth below the share height. Coefficients are user inputs; the
-shipped presets say which are assumed.
+docs/references.md#wedge-theory), depth below the share height. Coefficients are user
+inputs; the shipped presets say which are assumed.
 """
 
 from __future__ import annotations
@@ -60,10 +60,10 @@ def dilatancy_rate_force(
               F_{Darcy} = G_d\,\gamma_w \frac{V}{k} D^3,\quad
               F_{cap} = G_{cav}\,\gamma_w (z_w + 10.3)\,D^2
 
-    The Darcy term follows from the inflow that dilating sand needs (towforce-notes
-    1.4 [D], after Palmer 1999 and Coyne & Lewis 1999); the cap is the cavitation limit
-    of the pore pressure (Miedema, Delft Sand, Clay & Rock Cutting Model, ch. 6 [K]); the
-    harmonic blend is the notes' proposal [D]. It is an add-on to any share law.
+    The Darcy term follows from the inflow that dilating sand needs
+    (docs/references.md#rate-term [D], after Palmer 1999 and Coyne & Lewis 1999); the cap
+    is the cavitation limit of the pore pressure (Miedema, Delft Sand, Clay & Rock Cutting
+    Model, ch. 6 [K]); the harmonic blend is our proposal [D]. It is an add-on to any share law.
 
     Parameters
     ----------

@@ -3,7 +3,7 @@
 The share tip cuts the trench floor; moments later the share base and heel bear on
 that floor. Keeping the cut profile (tip elevation against distance) lets the heel
 follow what the tip did, which gives the depth its relaxation over about one plough
-length (towforce-notes section 2.2, "share follows its base").
+length (docs/references.md#plough-kinematics, "share follows its base").
 
 Across the trench the floor is tilted as the bed was where it was cut (the share rolls
 with the plough on its skids), and behind the start it continues the steady state's

@@ -3,7 +3,8 @@
 The results carry the references the run used (``attrs["references"]``, separated by
 semicolons); to these the report adds a short fixed statement per model kind of the
 deck (soil model, towline kind) and the assumptions common to every run, so a reader of
-an archived report knows what the numbers rest on without the source tree. The texts
+an archived report knows what the numbers rest on without the source tree. The citations
+are those of :mod:`ploughsim.references` (described in docs/references.md); the texts
 follow docs/share-and-soil-models.md and the README.
 """
 
@@ -13,6 +14,7 @@ from dataclasses import dataclass
 
 import xarray as xr
 
+from ploughsim.references import SOIL_MODEL_REFERENCES, TOWLINE_REFERENCES
 from ploughsim.report.loading import DeckRecord
 
 
@@ -28,10 +30,7 @@ class ModelNote:
 SOIL_MODELS: dict[str, ModelNote] = {
     "sand_cathie_wintgens": ModelNote(
         "share soil model: calibrated sand (Cathie & Wintgens form)",
-        (
-            "Cathie, D. N. and Wintgens, J.-F. (2001), Pipeline trenching using plows: "
-            "performance and geotechnical hazards, OTC 13143.",
-        ),
+        SOIL_MODEL_REFERENCES["sand_cathie_wintgens"],
         (
             "F = G_s gamma' D^3 plus a rate term (1/F_Darcy + 1/F_cap)^-1; the friction "
             "term comes from the skid and heel contacts, not from the soil model.",
@@ -41,19 +40,16 @@ SOIL_MODELS: dict[str, ModelNote] = {
     ),
     "clay_undrained": ModelNote(
         "share soil model: undrained clay",
-        ("Undrained clay lump F = G_c s_u D^2 [1 + lambda log10(V/V_ref)] (towforce notes).",),
-        ("No drainage rate effect; the rate factor applies above the reference velocity only.",),
+        SOIL_MODEL_REFERENCES["clay_undrained"],
+        (
+            "Undrained clay lump F = G_c s_u D^2 [1 + lambda log10(V/V_ref)]; G_c is to be "
+            "calibrated (no published coefficient).",
+            "No drainage rate effect; the rate factor applies above the reference velocity only.",
+        ),
     ),
     "wedge_mechanics": ModelNote(
         "share soil model: wedge mechanics integrated over the share and mouldboards",
-        (
-            "Reece, A. R. (1964), The fundamental equation of earth-moving mechanics.",
-            "Hettiaratchi, D. R. P., Witney, B. D. and Reece, A. R. (1966), The calculation "
-            "of passive pressure in two-dimensional soil failure.",
-            "McKyes, E. and Ali, O. S. (1977), The cutting of soil by narrow blades.",
-            "McKyes, E. (1985), Soil Cutting and Tillage, Elsevier.",
-            "Godwin, R. J. and Spoor, G. (1977), Soil failure with narrow tines.",
-        ),
+        SOIL_MODEL_REFERENCES["wedge_mechanics"],
         (
             "Quasi-static passive failure on planar rupture surfaces, per strip of the "
             "trench cross-section; clay undrained (phi = 0).",
@@ -65,25 +61,25 @@ SOIL_MODELS: dict[str, ModelNote] = {
 TOWLINES: dict[str, ModelNote] = {
     "rigid": ModelNote(
         "towline: rigid link",
-        (),
+        TOWLINE_REFERENCES["rigid"],
         ("A very stiff straight spring (1 MN stretches it by 1e-5 of its length).",),
     ),
     "elastic": ModelNote(
         "towline: elastic, tension only",
-        (),
+        TOWLINE_REFERENCES["elastic"],
         ("Straight spring-damper of stiffness EA / L, no weight, no sag.",),
     ),
     "catenary": ModelNote(
         "towline: quasi-static catenary",
-        ("MoorPy (NREL), elastic catenary with seabed contact and friction.",),
-        ("No line dynamics: the shape follows the ends at every step.",),
+        TOWLINE_REFERENCES["catenary"],
+        (
+            "Elastic catenary with seabed contact and friction (MoorPy); no line dynamics: "
+            "the shape follows the ends at every step.",
+        ),
     ),
     "dynamic": ModelNote(
         "towline: dynamic lumped-mass line",
-        (
-            "Hall, M. and Goupee, A. (2015), Validation of a lumped-mass mooring line model with "
-            "DeepCwind semisubmersible model test data, Ocean Engineering 104 (MoorDyn).",
-        ),
+        TOWLINE_REFERENCES["dynamic"],
         (
             "Drag, added mass, submerged weight and seabed friction; started from the "
             "MoorPy catenary; coupled to the plough one exchange behind.",

@@ -7,7 +7,7 @@ section; the soil in it is cut to the local depth :math:`d_i` and meets the shar
 at the local rake angle :math:`\alpha_i`. A 2-D wedge law per unit width
 (:mod:`ploughsim.soil.wedge`) applied to each strip and summed gives the 3-D share force;
 this is the "strip by strip" integration of Godwin & O'Dogherty (2007) and of the
-towforce notes section 1.2 [D].
+docs/references.md#wedge-theory [D].
 
 Frame: the plough body frame, origin at the share tip (the centre of the lowest cutting
 edge), x forward, y to port, z up, at zero pitch (share base horizontal). Lengths [m].

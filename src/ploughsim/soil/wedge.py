@@ -23,7 +23,7 @@ with the McKyes & Ali (1977) planar-wedge factors (McKyes 1985, ch. 4), written 
 admissible mechanisms, :func:`minimise_over_rupture_angle`).
 
 Derivation of the factors (x forward in the direction of travel, z up) [D, checked
-against the :math:`N_\gamma, N_c, N_a` of the towforce notes section 1.2]. Forces on the
+against the :math:`N_\gamma, N_c, N_a` of the docs/references.md#wedge-theory]. Forces on the
 wedge, per unit width:
 
 * the blade force :math:`P`, inclined at :math:`\delta` to the face normal
@@ -58,11 +58,11 @@ vertical upward:
     H = P\sin(\alpha+\delta) + C_a\cos\alpha, \qquad
     V = -P\cos(\alpha+\delta) + C_a\sin\alpha ,
 
-so the tool is pulled **down** when :math:`\alpha+\delta < 90^\circ` (towforce notes 1.2
-sign check). Reece's universal equation folds the adhesion into :math:`P` at
-:math:`\delta`; here, as in McKyes (1985), the blade adhesion :math:`C_a` also acts on the
-tool along the face, because the factor :math:`N_{ca}` was derived with it acting on the
-soil (action equals reaction).
+so the tool is pulled **down** when :math:`\alpha+\delta < 90^\circ`
+(docs/references.md#wedge-theory, sign check). Reece's universal equation folds the
+adhesion into :math:`P` at :math:`\delta`; here, as in McKyes (1985), the blade adhesion
+:math:`C_a` also acts on the tool along the face, because the factor :math:`N_{ca}` was
+derived with it acting on the soil (action equals reaction).
 
 Heights of action above the blade tip, as fractions of :math:`d`: the weight term is a
 pressure growing linearly with depth, :math:`d/3`; the cohesion, adhesion, surcharge and

@@ -5,14 +5,14 @@ The share surface at depth :math:`D` is reduced to vertical strips of the trench
 rake and cut depth cutting layered soil (:func:`ploughsim.soil.wedge.layered_strip_force`);
 the strip forces are summed as vectors with their points of application, which gives the
 force and moment on the share (the strip-by-strip integration of Godwin & O'Dogherty
-2007 and of the towforce notes 1.2 [D]). Added to it are
+2007 and of docs/references.md#wedge-theory [D]). Added to it are
 
 * the 3-D side crescents of the soil failing beyond the lateral edges of the cut
   (Godwin & Spoor 1977),
 * the mouldboard: momentum, lift and weight of the cut soil stream (derivation [D] in
   :func:`share_wedge_force`),
 * the rate-dependent dilatant suction of saturated sand
-  (:func:`ploughsim.model.soil.dilatancy_rate_force`, towforce notes 1.4).
+  (:func:`ploughsim.model.soil.dilatancy_rate_force`, docs/references.md#rate-term).
 
 :class:`WedgeMechanicsModel` tabulates all this against depth at construction and is a
 drop-in share soil model for the multibody engine (``resistance(depth, speed)``).
@@ -25,8 +25,8 @@ References
 Reece (1964); Hettiaratchi, Witney & Reece (1966); McKyes & Ali (1977); McKyes (1985)
 "Soil cutting and tillage" — see :mod:`ploughsim.soil.wedge` [K].
 Godwin, R. J. & Spoor, G. (1977) Soil failure with narrow tines. J. Agric. Eng. Res. 22
-[K: the crescent bracket as recorded in the towforce notes from the Godwin & O'Dogherty
-ISTVS 2003 slides, not checked against the paper].
+[K: the crescent bracket as read from the Godwin & O'Dogherty ISTVS 2003 slides, not
+checked against the paper; docs/references.md#wedge-theory].
 Godwin, R. J. & O'Dogherty, M. J. (2007) Integrated soil tillage force prediction models.
 J. Terramechanics 44 [K: the inertia width :math:`w + 0.6d` as in the notes].
 """
@@ -87,7 +87,7 @@ def _sand_fraction(slices: Sequence[SoilSlice], depth: float) -> float:
 
 @dataclass(frozen=True)
 class DilatancyParameters:
-    r"""Rate (dilatant suction) add-on for saturated sand (towforce notes 1.4).
+    r"""Rate (dilatant suction) add-on for saturated sand (docs/references.md#rate-term).
 
     Attributes
     ----------
@@ -300,7 +300,7 @@ def share_wedge_force(
     **Side crescents** (Godwin & Spoor 1977; ``side_crescents=True``). Narrow tines fail
     the soil also in crescents beyond their sides, which Godwin & Spoor add as an extra
     width :math:`d\,(m - (m-1)/3)` to the static terms (the bracket
-    :math:`[w + d(m - (m-1)/3)]` of towforce notes 1.2), :math:`m = \cot\alpha +
+    :math:`[w + d(m - (m-1)/3)]` of docs/references.md#wedge-theory), :math:`m = \cot\alpha +
     \cot\beta^*`, and :math:`0.6\,d` to the inertia term. Here half of each extension is
     added at each lateral edge of the cut, with the 2-D force per unit width at the local
     edge depth :math:`d_e` (``strips.lateral_edges``) and the rake, normal and soil flow of
@@ -615,7 +615,7 @@ class WedgeMechanicsModel:
         self._table = self._tabulate(table_size, smallest_depth_ratio)
         # The dilatant suction is a property of sand: in a profile with clay in the cut it
         # acts on the sand's share of the depth only (clay is undrained: no rate term of
-        # this kind, towforce notes 1.5).
+        # this kind, docs/references.md#clay-tow-force).
         # Tabulated as thickness, which is piecewise linear in depth (interpolates exactly
         # except in the interval holding a layer boundary), not as a fraction.
         self._sand_thickness = np.array(

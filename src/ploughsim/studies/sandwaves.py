@@ -30,8 +30,8 @@ features are kept) with
   matters);
 * the duration to bring the share tip to the end of the window at the tow speed, plus 2 %.
 
-The response to the bed is geometric (towforce-notes §2.2: the share follows its base,
-which the skids tilt), so it depends on :math:`\lambda/L` and hardly on the speed;
+The response to the bed is geometric (docs/references.md#plough-kinematics: the share
+follows its base, which the skids tilt), so it depends on :math:`\lambda/L` and hardly on the speed;
 ``speed`` tows faster than the deck to shorten the runs. The soil's rate term does depend
 on the speed, so the tow forces are those of the speed run, not of the deck's.
 
@@ -47,8 +47,9 @@ Metrics per case, over the measurement window:
     ``depth_variation / wave_height``.
 ``kinematic_depth_variation_ratio`` [1]
     The first-order kinematic theory's peak-to-peak depth variation over the wave height,
-    :math:`|1 - e^{ikL}/(1 + ikL)|` with :math:`k = 2\pi/\lambda` (towforce-notes §2.2:
-    depth-variation amplitude :math:`A|\dots|` on a wave of amplitude :math:`A = H/2`).
+    :math:`|1 - e^{ikL}/(1 + ikL)|` with :math:`k = 2\pi/\lambda`
+    (docs/references.md#plough-kinematics: depth-variation amplitude :math:`A|\dots|` on a
+    wave of amplitude :math:`A = H/2`).
 ``pitch_range`` [degree]
     Largest minus smallest body pitch.
 ``ride_out`` [1]
@@ -130,8 +131,9 @@ OUTPUT_ATTRIBUTES = {
 def kinematic_depth_variation_ratio(wavelength_ratio: float | np.ndarray) -> np.ndarray:
     r"""First-order theory's peak-to-peak depth variation over wave height [1].
 
-    :math:`|1 - e^{ikL}/(1 + ikL)|`, :math:`kL = 2\pi/(\lambda/L)` (towforce-notes §2.2):
-    1.00 at :math:`\lambda/L` = 0.5, 1.13 at 2, 0.47 at 5, 0.17 at 10.
+    :math:`|1 - e^{ikL}/(1 + ikL)|`, :math:`kL = 2\pi/(\lambda/L)`
+    (docs/references.md#plough-kinematics): 1.00 at :math:`\lambda/L` = 0.5, 1.13 at 2, 0.47
+    at 5, 0.17 at 10.
     """
     ratios = np.asarray(wavelength_ratio, dtype=float)
     wavenumber_length = 2.0 * np.pi / ratios

@@ -24,7 +24,7 @@ is :math:`C^1`: height and slope are continuous, the curvature jumps at the ends
 The fields are named ``step_height``, ``ridge_height`` and ``trough_depth`` rather than
 ``height`` because ``height(x, y)`` is the method of every height field.
 
-These model the test cases of towforce-notes §2.2 (the step response and its
+These model the test cases of docs/references.md#plough-kinematics (the step response and its
 :math:`D_0 - 0.63H` / :math:`D_0 + 0.37H` depth excursions) with a finite width so that
 the skid contact sees a continuous normal; a ``width`` small against the plough length
 approaches the ideal step.

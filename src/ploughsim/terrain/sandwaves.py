@@ -45,10 +45,10 @@ before ``end`` the train is multiplied by a half-cosine window
 slope at both ends, so the bed stays :math:`C^1` where the train begins on a flat bed
 (the train's mean level is zero, as is the bed outside it).
 
-Field values (towforce-notes §2.5): North Sea sand waves 30-500 m long and 3-15 m high
+Field values (docs/references.md#bedforms): North Sea sand waves 30-500 m long and 3-15 m high
 (about 300 m and up to 10 m typical), lee slopes about 10 deg; megaripples 1-10 m long and
 0.1-2 m high. The critical range for a 22 m plough is :math:`\lambda` of about 1 to 5
-plough lengths (towforce-notes §2.2).
+plough lengths (docs/references.md#plough-kinematics).
 """
 
 from __future__ import annotations
