@@ -10,10 +10,9 @@ Loads have a *peak* and other quantities a *maximum*: both are the largest value
 window; the word says whether it is a demand on the equipment (a peak tow force) or a
 position (the largest share depth).
 
-The tables repeat units and descriptions of the run's output variables
-(:mod:`ploughsim.results`): the studies need them before any case has run, to label the
-sweep's variables. When the run's output table can be read without running, take them
-from there.
+The units and long names of the recorded quantities are those of the run's output
+variables (:data:`ploughsim.results.VARIABLES`): a study labels its sweep before any case
+has run, so it reads them from that table rather than from a results Dataset.
 """
 
 from __future__ import annotations
@@ -24,23 +23,30 @@ import numpy as np
 import xarray as xr
 
 from ploughsim.model.geometry import SIDES
+from ploughsim.results import VARIABLES
 
-#: Quantities the studies measure: name in the results Dataset -> (units, long name).
+#: Recorded quantities the studies take statistics of (names of the results Dataset).
+RECORDED = (
+    "tow_force",
+    "tow_force_vessel",
+    "share_depth",
+    "pitch",
+    "roll",
+    "yaw",
+    "skid_normal_force",
+    "skid_lateral_force",
+    "steering_cylinder_force",
+)
+
+#: Quantities the studies measure: name -> (units, long name).
 QUANTITIES = {
-    "tow_force": ("N", "line tension at the bridle"),
-    "tow_force_vessel": ("N", "line tension at the vessel"),
-    "share_depth": ("m", "share tip depth below the seabed"),
+    **{name: VARIABLES[name][:2] for name in RECORDED},
+    # derived by the studies from recorded vectors
     "share_lateral_position": ("m", "share tip y, port positive"),
-    "pitch": ("degree", "body pitch, nose up positive"),
-    "roll": ("degree", "body roll, port side up positive"),
-    "yaw": ("degree", "body heading, to port positive"),
-    "skid_normal_force": ("N", "seabed normal force on each skid shoe"),
-    "skid_lateral_force": ("N", "sideways seabed force on each skid shoe"),
     "skid_arm_joint_force_magnitude": (
         "N",
         "magnitude of the force of each skid arm on the frame at its hinge",
     ),
-    "steering_cylinder_force": ("N", "steering-cylinder thrust"),
 }
 
 #: Statistics over a window: name -> (function of the samples, long-name pattern).
