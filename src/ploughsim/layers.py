@@ -1,6 +1,7 @@
 """The layer order of the package, as data: who may import whom.
 
-Data flows deck -> build -> model -> engine -> co-simulation -> results -> applications.
+Data flows deck -> build -> model -> engine -> co-simulation -> results -> applications
+(the output table, ``ploughsim.recording``, sits between engine and co-simulation).
 For imports that reads: a module may import its own group and any group of a lower layer;
 groups of one layer are independent of each other (the deck and the model never import
 one another). ``tests/test_layers.py`` checks every import in ``src/ploughsim`` against
@@ -23,6 +24,7 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
             "ploughsim.layers",
             "ploughsim.output.atomic",  # crash-safe file writing, used by every writer
             "ploughsim.depth_functions",  # the deck checks soil ranges with them
+            "ploughsim.references",  # the citations of each law (docs/references.md)
         ),
     ),
     # input validation, and the physics that knows no deck (siblings: neither imports the other)
@@ -40,10 +42,14 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
     (("ploughsim.build",),),
     # solvers of the model: the multibody engine adapter and the steady solve
     (("ploughsim.engine", "ploughsim.steady"),),
+    # the output table: each variable, its attributes and how a row is filled from the
+    # engine state, the loads and the co-simulation signals (pure; no co-simulation code)
+    (("ploughsim.recording",),),
     # co-simulation: controllers, vessel, winch and line around the engine; run checks
     (
         (
             "ploughsim.simulation",
+            "ploughsim.cosimulation",
             "ploughsim.closed_loop",
             "ploughsim.vessel",
             "ploughsim.preconditions",
@@ -63,8 +69,9 @@ ENGINE_LIBRARIES = ("exudyn", "moordyn")
 
 #: Imports against the order that are known and not yet removed, with the reason.
 KNOWN_EXCEPTIONS: dict[tuple[str, str], str] = {
-    # the Recorder streams its rows itself; the co-simulation step / record() split is
-    # under way on its own branch (results.py, output/)
+    # simulate opens the run's stream and returns its Results (the co-simulation step and
+    # record() are apart, in cosimulation/ and recording/, but the stream is still opened
+    # here); the results read and write themselves through output/
     ("ploughsim.simulation", "ploughsim.output.stream"): "recorder streams rows",
     ("ploughsim.simulation", "ploughsim.results"): "recorder returns Results",
     ("ploughsim.results", "ploughsim.output.stream"): "results read back lazily",

@@ -3,8 +3,10 @@
 The results carry the references the run used (``attrs["references"]``, separated by
 semicolons); to these the report adds a short fixed statement per model kind of the
 deck (soil model, towline kind) and the assumptions common to every run, so a reader of
-an archived report knows what the numbers rest on without the source tree. The texts
-follow docs/share-and-soil-models.md and the README.
+an archived report knows what the numbers rest on without the source tree. The citations
+are those of :mod:`ploughsim.references` (described in docs/references.md); a soil law's
+note comes from the soil-law registry (:mod:`ploughsim.build.soil_laws`); the texts follow
+docs/share-and-soil-models.md and the README.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from dataclasses import dataclass
 import xarray as xr
 
 from ploughsim.build.soil_laws import SOIL_LAWS
+from ploughsim.references import TOWLINE_REFERENCES
 from ploughsim.report.loading import DeckRecord
 
 
@@ -33,25 +36,25 @@ SOIL_MODELS: dict[str, ModelNote] = {
 TOWLINES: dict[str, ModelNote] = {
     "rigid": ModelNote(
         "towline: rigid link",
-        (),
+        TOWLINE_REFERENCES["rigid"],
         ("A very stiff straight spring (1 MN stretches it by 1e-5 of its length).",),
     ),
     "elastic": ModelNote(
         "towline: elastic, tension only",
-        (),
+        TOWLINE_REFERENCES["elastic"],
         ("Straight spring-damper of stiffness EA / L, no weight, no sag.",),
     ),
     "catenary": ModelNote(
         "towline: quasi-static catenary",
-        ("MoorPy (NREL), elastic catenary with seabed contact and friction.",),
-        ("No line dynamics: the shape follows the ends at every step.",),
+        TOWLINE_REFERENCES["catenary"],
+        (
+            "Elastic catenary with seabed contact and friction (MoorPy); no line dynamics: "
+            "the shape follows the ends at every step.",
+        ),
     ),
     "dynamic": ModelNote(
         "towline: dynamic lumped-mass line",
-        (
-            "Hall, M. and Goupee, A. (2015), Validation of a lumped-mass mooring line model with "
-            "DeepCwind semisubmersible model test data, Ocean Engineering 104 (MoorDyn).",
-        ),
+        TOWLINE_REFERENCES["dynamic"],
         (
             "Drag, added mass, submerged weight and seabed friction; started from the "
             "MoorPy catenary; coupled to the plough one exchange behind.",

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ploughsim.studies.results_table import results_table
+from ploughsim.studies.table import results_table
 
 EXIT_DECK_ERROR = 2
 EXIT_STORE_ERROR = 1

@@ -30,8 +30,8 @@ features are kept) with
   matters);
 * the duration to bring the share tip to the end of the window at the tow speed, plus 2 %.
 
-The response to the bed is geometric (towforce-notes §2.2: the share follows its base,
-which the skids tilt), so it depends on :math:`\lambda/L` and hardly on the speed;
+The response to the bed is geometric (docs/references.md#plough-kinematics: the share
+follows its base, which the skids tilt), so it depends on :math:`\lambda/L` and hardly on the speed;
 ``speed`` tows faster than the deck to shorten the runs. The soil's rate term does depend
 on the speed, so the tow forces are those of the speed run, not of the deck's.
 
@@ -39,16 +39,17 @@ Metrics per case, over the measurement window:
 
 ``tow_force_mean``, ``tow_force_peak`` [N]
     Mean and largest towline tension at the bridle.
-``share_depth_mean``, ``share_depth_min``, ``share_depth_max`` [m]
+``share_depth_mean``, ``share_depth_minimum``, ``share_depth_maximum`` [m]
     Share tip depth below the local seabed.
 ``depth_variation`` [m]
-    ``share_depth_max - share_depth_min`` (peak to peak).
+    ``share_depth_maximum - share_depth_minimum`` (peak to peak).
 ``depth_variation_ratio`` [1]
     ``depth_variation / wave_height``.
 ``kinematic_depth_variation_ratio`` [1]
     The first-order kinematic theory's peak-to-peak depth variation over the wave height,
-    :math:`|1 - e^{ikL}/(1 + ikL)|` with :math:`k = 2\pi/\lambda` (towforce-notes §2.2:
-    depth-variation amplitude :math:`A|\dots|` on a wave of amplitude :math:`A = H/2`).
+    :math:`|1 - e^{ikL}/(1 + ikL)|` with :math:`k = 2\pi/\lambda`
+    (docs/references.md#plough-kinematics: depth-variation amplitude :math:`A|\dots|` on a
+    wave of amplitude :math:`A = H/2`).
 ``pitch_range`` [degree]
     Largest minus smallest body pitch.
 ``ride_out`` [1]
@@ -74,16 +75,12 @@ import xarray as xr
 
 from ploughsim.build import build_plough_model
 from ploughsim.control.steering import skid_to_share_distance
-from ploughsim.deck.loader import Scenario, validate_raw
-from ploughsim.simulation import simulate
+from ploughsim.deck.loader import Scenario
 from ploughsim.steady import steady_state
 from ploughsim.studies import plots
-from ploughsim.studies.sweep import (
-    DATASET_FILENAME,
-    StudyRun,
-    SweepAxis,
-    _write_dataset,
-)
+from ploughsim.studies.case import base_scenario, completed_run
+from ploughsim.studies.metrics import TERMINATION_ATTRIBUTES, metric_attributes, window_metrics
+from ploughsim.studies.sweep import DATASET_FILENAME, StudyRun, SweepAxis, write_dataset
 
 STUDY = "sandwaves"
 DEFAULT_WAVELENGTH_RATIOS = (0.5, 1.0, 2.0, 5.0, 10.0)
@@ -95,55 +92,53 @@ DEFAULT_SETTLING_LENGTHS = 3.0
 FLAT_REFERENCE_FOLDER = "flat_reference"
 PLOT_FILES = ("depth_variation.png", "tow_force.png")
 
+#: Statistics of the run's quantities over the measurement window (shared names and units).
+WINDOW_METRICS = {
+    "tow_force": ("mean", "peak"),
+    "share_depth": ("mean", "minimum", "maximum", "range"),
+    "pitch": ("range",),
+}
+#: The study's name for the share depth's range: the response the study is about.
+DEPTH_VARIATION = "share_depth_range"
+
 #: Metrics of the flat run that are stored as ``flat_<name>``.
 FLAT_METRICS = (
     "tow_force_mean",
     "tow_force_peak",
     "share_depth_mean",
-    "share_depth_min",
-    "share_depth_max",
+    "share_depth_minimum",
+    "share_depth_maximum",
     "depth_variation",
     "pitch_range",
 )
 
+_WINDOW_ATTRIBUTES = metric_attributes(WINDOW_METRICS)
 OUTPUT_ATTRIBUTES = {
-    "tow_force_mean": {"units": "N", "long_name": "mean towline tension at the bridle"},
-    "tow_force_peak": {"units": "N", "long_name": "largest towline tension at the bridle"},
-    "share_depth_mean": {"units": "m", "long_name": "mean share depth below the local seabed"},
-    "share_depth_min": {"units": "m", "long_name": "smallest share depth"},
-    "share_depth_max": {"units": "m", "long_name": "largest share depth"},
-    "depth_variation": {"units": "m", "long_name": "share depth, largest minus smallest"},
+    **{name: attrs for name, attrs in _WINDOW_ATTRIBUTES.items() if name != DEPTH_VARIATION},
+    "depth_variation": _WINDOW_ATTRIBUTES[DEPTH_VARIATION],
     "depth_variation_ratio": {"units": "1", "long_name": "depth variation over wave height"},
     "kinematic_depth_variation_ratio": {
         "units": "1",
         "long_name": "first-order kinematic theory: depth variation over wave height",
     },
-    "pitch_range": {"units": "degree", "long_name": "body pitch, largest minus smallest"},
     "ride_out": {"units": "1", "long_name": "1 if the share left the soil during the run"},
     "ride_out_distance": {"units": "m", "long_name": "share travel at the first ride-out"},
     "window_length": {"units": "m", "long_name": "share travel inside the measurement window"},
-    "termination": {"long_name": "how the run ended"},
+    **TERMINATION_ATTRIBUTES,
 }
 
 
 def kinematic_depth_variation_ratio(wavelength_ratio: float | np.ndarray) -> np.ndarray:
     r"""First-order theory's peak-to-peak depth variation over wave height [1].
 
-    :math:`|1 - e^{ikL}/(1 + ikL)|`, :math:`kL = 2\pi/(\lambda/L)` (towforce-notes §2.2):
-    1.00 at :math:`\lambda/L` = 0.5, 1.13 at 2, 0.47 at 5, 0.17 at 10.
+    :math:`|1 - e^{ikL}/(1 + ikL)|`, :math:`kL = 2\pi/(\lambda/L)`
+    (docs/references.md#plough-kinematics): 1.00 at :math:`\lambda/L` = 0.5, 1.13 at 2, 0.47
+    at 5, 0.17 at 10.
     """
     ratios = np.asarray(wavelength_ratio, dtype=float)
     wavenumber_length = 2.0 * np.pi / ratios
     response = np.exp(1j * wavenumber_length) / (1.0 + 1j * wavenumber_length)
     return np.abs(1.0 - response)
-
-
-def _scenario(deck_json: str, deck_source: str) -> Scenario:
-    """The base scenario from its canonical JSON, as a worker receives it."""
-    raw = json.loads(deck_json)
-    for section in ("plough", "soil"):
-        raw[section].pop("preset", None)  # presets are merged already (and null here)
-    return Scenario(validate_raw(raw), Path(deck_source) if deck_source else None)
 
 
 def _window_metrics(data: xr.Dataset, window_start: float, window_end: float) -> dict:
@@ -153,19 +148,10 @@ def _window_metrics(data: xr.Dataset, window_start: float, window_end: float) ->
         raise RuntimeError(
             f"the share never reached the measurement window (x from {window_start:.3f} m)"
         )
-    depth = data["share_depth"].values[inside]
-    tow = data["tow_force"].values[inside]
-    pitch = data["pitch"].values[inside]
-    return {
-        "tow_force_mean": float(np.mean(tow)),
-        "tow_force_peak": float(np.max(tow)),
-        "share_depth_mean": float(np.mean(depth)),
-        "share_depth_min": float(np.min(depth)),
-        "share_depth_max": float(np.max(depth)),
-        "depth_variation": float(np.ptp(depth)),
-        "pitch_range": float(np.ptp(pitch)),
-        "window_length": float(tip_x[inside][-1] - tip_x[inside][0]),
-    }
+    metrics = window_metrics(data, WINDOW_METRICS, inside)
+    metrics["depth_variation"] = metrics.pop(DEPTH_VARIATION)
+    metrics["window_length"] = float(tip_x[inside][-1] - tip_x[inside][0])
+    return metrics
 
 
 def run_sandwaves_case(
@@ -204,7 +190,7 @@ def run_sandwaves_case(
     dict
         The metrics of the module docstring.
     """
-    base = _scenario(deck_json, deck_source)
+    base = base_scenario(deck_json, deck_source)
     height = float(point["wave_height"])
     ratio = float(point["wavelength_ratio"])
     wavelength = ratio * plough_length
@@ -229,9 +215,7 @@ def run_sandwaves_case(
             "solver.duration": 1.02 * (window_end - tip_start) / speed,
         }
     )
-    results = simulate(scenario)
-    if not results.completed:
-        raise RuntimeError(f"run did not complete: {results.termination}")
+    results = completed_run(scenario)
     metrics = _window_metrics(results.data, window_start, window_end)
     ride_outs = [e for e in json.loads(results.data.attrs["events"]) if e["kind"] == "ride_out"]
     metrics["ride_out"] = 1.0 if ride_outs else 0.0
@@ -357,7 +341,7 @@ def sandwave_study(
             "plot_files": ", ".join(PLOT_FILES),
         }
     )
-    _write_dataset(dataset, store / DATASET_FILENAME)
+    write_dataset(dataset, store / DATASET_FILENAME)
     write_sandwave_plots(dataset, store)
     return dataset
 

@@ -1,7 +1,7 @@
-"""The console and ``table.txt`` table of a study: one row per case, its key metrics.
+"""The text table of a study's results: one row per case, the study's key metrics.
 
-Apart from :mod:`ploughsim.studies.cli` so that a study module can write the table without
-importing the command line (which imports every study).
+The command line prints it and the towline study also writes it to a file, so it lives
+apart from both.
 """
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ TABLE_COLUMNS = {
     "sandwaves": [
         ("depth_variation_ratio", "dD/H", 1.0, "-"),
         ("kinematic_depth_variation_ratio", "theory", 1.0, "-"),
-        ("share_depth_min", "D min", 1.0, "m"),
-        ("share_depth_max", "D max", 1.0, "m"),
+        ("share_depth_minimum", "D min", 1.0, "m"),
+        ("share_depth_maximum", "D max", 1.0, "m"),
         ("tow_force_mean", "F mean", 1e-3, "kN"),
         ("tow_force_peak", "F peak", 1e-3, "kN"),
         ("pitch_range", "pitch rng", 1.0, "deg"),
