@@ -11,6 +11,8 @@ range calls reachable solves, and the run starts from it.
 
 from __future__ import annotations
 
+import time
+
 from ploughsim.build.geometry import build_mechanism_geometry
 from ploughsim.deck.loader import DeckError, Scenario
 from ploughsim.model.assembly import linkage_depth_range
@@ -18,6 +20,9 @@ from ploughsim.steady import SteadyStateError, steady_state
 
 #: Resolution of the reported depth limits [m].
 DEPTH_RESOLUTION = 0.01
+#: Wall-clock time the search may take [s]; past it the limits found so far are given
+#: (each is a depth that solves), so that a refusal never makes ``check`` hang.
+SEARCH_TIME_LIMIT = 30.0
 
 
 def _solves(scenario: Scenario, depth: float) -> bool:
@@ -28,9 +33,9 @@ def _solves(scenario: Scenario, depth: float) -> bool:
     return True
 
 
-def _limit(scenario: Scenario, good: float, bad: float) -> float:
+def _limit(scenario: Scenario, good: float, bad: float, deadline: float) -> float:
     """The last depth that solves between a solving ``good`` and a failing ``bad`` [m]."""
-    while abs(bad - good) > DEPTH_RESOLUTION:
+    while abs(bad - good) > DEPTH_RESOLUTION and time.monotonic() < deadline:
         middle = 0.5 * (good + bad)
         if _solves(scenario, middle):
             good = middle
@@ -44,16 +49,24 @@ def solved_depth_range(scenario: Scenario) -> tuple[float, float] | None:
 
     Searched inside the linkage's reach and below the share's height, to within
     :data:`DEPTH_RESOLUTION`; None when no depth in there solves (the middle of the
-    linkage's range is tried, then a few others).
+    linkage's range is tried, then a few others). Past :data:`SEARCH_TIME_LIMIT` the
+    bisection stops where it is: the limits returned then still solve, but the range may
+    be wider.
     """
+    deadline = time.monotonic() + SEARCH_TIME_LIMIT
     shallow, deep = linkage_depth_range(
         build_mechanism_geometry(scenario.deck), scenario.deck.plough.skids
     )
     deep = min(deep, scenario.deck.plough.share.height * 0.999)
     for fraction in (0.5, 0.3, 0.7, 0.15, 0.85):
         start = shallow + fraction * (deep - shallow)
+        if time.monotonic() > deadline:
+            break
         if _solves(scenario, start):
-            return _limit(scenario, start, shallow), _limit(scenario, start, deep)
+            return (
+                _limit(scenario, start, shallow, deadline),
+                _limit(scenario, start, deep, deadline),
+            )
     return None
 
 

@@ -50,8 +50,7 @@ def build_mechanism_geometry(deck: Deck) -> MechanismGeometry:
         # a uniform plate of the shoe's plan size (its thickness neglected)
         length, width = skids.shoe_length, skids.shoe_width
         shoe_inertia = tuple(
-            skids.shoe_mass / 12.0 * value
-            for value in (width**2, length**2, length**2 + width**2)
+            skids.shoe_mass / 12.0 * value for value in (width**2, length**2, length**2 + width**2)
         )
     shoe_body = rigid(skids.shoe_mass, np.zeros(3), shoe_inertia)
     heel = plough.heel
@@ -80,8 +79,7 @@ def build_mechanism_geometry(deck: Deck) -> MechanismGeometry:
         hinges=tuple((hinge_port - pivot) * m for m in mirror),
         shoe_pins=tuple((shoe + pin_offset) * m for m in mirror),
         shoe_points=tuple(
-            along_shoe(-pin_offset, skids.shoe_contact_points, skids.shoe_length)
-            for _ in mirror
+            along_shoe(-pin_offset, skids.shoe_contact_points, skids.shoe_length) for _ in mirror
         ),
         shoe_centres=tuple(shoe * m for m in mirror),
         shoe_mount=skids.shoe_mount,
@@ -99,4 +97,3 @@ def build_mechanism_geometry(deck: Deck) -> MechanismGeometry:
         ),
         share_penetration_angle=plough.share.penetration_angle,
     )
-

@@ -115,7 +115,9 @@ def build_terrain(section: SeabedSection, base_directory: str | Path) -> Composi
     components.extend(sandwave_train(train) for train in section.sandwaves)
     components.extend(bed_feature(feature) for feature in section.features)
     if section.bathymetry is not None:
-        components.append(gridded_bathymetry(section.bathymetry, base_directory, "seabed.bathymetry"))
+        components.append(
+            gridded_bathymetry(section.bathymetry, base_directory, "seabed.bathymetry")
+        )
     return CompositeTerrain(tuple(components), section.water_depth)
 
 

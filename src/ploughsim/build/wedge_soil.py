@@ -14,10 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ploughsim.build.share import share_geometry_from_deck
+from ploughsim.build.soil_profile import build_profile
 from ploughsim.deck.errors import DeckError
 from ploughsim.deck.schema import Share, WedgeMechanics
-from ploughsim.build.soil_profile import build_profile
-from ploughsim.build.share import share_geometry_from_deck
 from ploughsim.share.geometry import ShareGeometry
 from ploughsim.soil.layers import SoilSlice
 from ploughsim.soil.profile import RouteSoilProfile
