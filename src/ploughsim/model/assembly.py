@@ -27,7 +27,7 @@ from ploughsim.model.settings import (
     TowlineSettings,
 )
 from ploughsim.model.shoe_pivot import ShoePitchStops
-from ploughsim.model.towline import CatenaryTowline, ElasticTowline
+from ploughsim.model.towline import Towline
 
 
 @dataclass(frozen=True)
@@ -61,7 +61,7 @@ class PloughModel:
     heel_and_share: HeelAndShare
     depth_cylinder: Cylinder
     steering_cylinder: Cylinder
-    towline: ElasticTowline | CatenaryTowline
+    towline: Towline  # any kind: see ploughsim.model.towline.Towline
     speed: float  # vessel speed over ground [m/s]
     vessel_tow_point_height: float  # [m]
     control: ControlSettings

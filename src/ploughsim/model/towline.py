@@ -17,6 +17,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import astuple, dataclass
 from itertools import pairwise
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 from moorpy.Catenary import catenary
@@ -30,6 +31,28 @@ Vector = NDArray[np.float64]
 
 def _as_vector(value: ArrayLike) -> Vector:
     return np.asarray(value, dtype=float).reshape(3)
+
+
+@runtime_checkable
+class Towline(Protocol):
+    """What the plough model and the co-simulation ask of every towline kind.
+
+    Implemented by :class:`ElasticTowline` (rigid and elastic lines),
+    :class:`CatenaryTowline`, :class:`TabulatedCatenary`, :class:`TabulatedCatenaryFamily`
+    (quasi-static catenaries) and :class:`ploughsim.engine.coupled_towline.
+    CoupledDynamicTowline` (MoorDyn). A new kind implements these two methods; positions
+    [m] and velocities [m/s] are world vectors of the bridle and the vessel tow point.
+    """
+
+    def line_forces(
+        self, p_bridle: ArrayLike, v_bridle: ArrayLike, p_vessel: ArrayLike, v_vessel: ArrayLike
+    ) -> tuple[Vector, Vector]:
+        """World forces of the line on the plough and on the vessel [N]."""
+        ...
+
+    def stored_energy(self, p_bridle: ArrayLike, p_vessel: ArrayLike) -> float:
+        """Energy the line stores that the energy audit counts [J] (0 if not tracked)."""
+        ...
 
 
 class ElasticTowline:
