@@ -264,21 +264,32 @@ def _damped_newton(residual, start: np.ndarray, tolerance: float = 1e-10, iterat
         if not np.all(np.isfinite(newton)):  # laws that overflow: no step to take
             break
         accepted = _first_decrease(residual, unknowns, newton, norm)
-        normal = jacobian.T @ jacobian
-        gradient = jacobian.T @ current
-        for damping in 10.0 ** np.arange(-3.0, 7.0):
-            if accepted is not None:
-                break
-            levenberg = normal + damping * np.diag(np.diag(normal))
-            try:
-                step = np.linalg.solve(levenberg, -gradient)
-            except np.linalg.LinAlgError:
-                continue
-            accepted = _first_decrease(residual, unknowns, step, norm)
+        if accepted is None:
+            accepted = _levenberg_marquardt_step(residual, unknowns, jacobian, current, norm)
         if accepted is None:
             break
         unknowns, current = accepted
     return unknowns, current
+
+
+def _levenberg_marquardt_step(residual, unknowns, jacobian, current, norm: float):
+    """The first Levenberg-Marquardt step, damping 1e-3 up to 1e6, that lowers |residual|.
+
+    Growing damping turns the step from Gauss-Newton towards steepest descent. Returns
+    (unknowns, residual) there, or None.
+    """
+    normal = jacobian.T @ jacobian
+    gradient = jacobian.T @ current
+    for damping in 10.0 ** np.arange(-3.0, 7.0):
+        levenberg = normal + damping * np.diag(np.diag(normal))
+        try:
+            step = np.linalg.solve(levenberg, -gradient)
+        except np.linalg.LinAlgError:
+            continue
+        accepted = _first_decrease(residual, unknowns, step, norm)
+        if accepted is not None:
+            return accepted
+    return None
 
 
 def _first_decrease(residual, unknowns: np.ndarray, direction: np.ndarray, norm: float):
