@@ -47,6 +47,7 @@ from typing import Literal
 from pydantic import Field, field_validator
 
 from ploughsim.deck.quantities import Force, Velocity, angle, quantity
+from ploughsim.deck.route_assessment_schema import RouteAssessmentKeys
 from ploughsim.deck.section import Section
 from ploughsim.units import to_si
 
@@ -166,8 +167,9 @@ def check_waypoints(points: tuple[tuple[float, float], ...]) -> tuple[tuple[floa
     return points
 
 
-class Route(_Section):
-    """The path the share should follow: a polyline of waypoints (x, y) [m]."""
+class Route(RouteAssessmentKeys):
+    """The path the share should follow: a polyline of waypoints (x, y) [m]; and the
+    whole route to assess along KP (:mod:`ploughsim.deck.route_assessment_schema`)."""
 
     waypoints: tuple[tuple[float, float], ...] = Field(
         default=((0.0, 0.0), (1.0, 0.0)), description="polyline [[x, y], ...] [m]"
