@@ -58,7 +58,7 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
     ),
     (("ploughsim.results",),),
     (("ploughsim.output",),),
-    (("ploughsim.studies", "ploughsim.calibration"),),
+    (("ploughsim.studies", "ploughsim.calibration", "ploughsim.route_assessment"),),
     (("ploughsim.report",),),
     (("ploughsim.cli", "ploughsim"),),
 )

@@ -329,8 +329,14 @@ def _start_failure(model: PloughModel, start, vessel, error: ValueError) -> Stea
     return SteadyStateError(f"the start cannot be evaluated: {error}")
 
 
-def steady_state(scenario: Scenario, model: PloughModel | None = None) -> SteadyState:
+def steady_state(
+    scenario: Scenario, model: PloughModel | None = None, initial: SteadyState | None = None
+) -> SteadyState:
     """Solve steady towing at the vessel speed for the scenario's target depth.
+
+    ``initial``, a solution of a nearby scenario (another depth, speed, soil or slope),
+    is the Newton start instead of the kinematic guess, which costs about half of a cold
+    solve; if Newton fails from it, the kinematic guess is tried as usual.
 
     Raises
     ------
@@ -338,15 +344,25 @@ def steady_state(scenario: Scenario, model: PloughModel | None = None) -> Steady
         If the equilibrium cannot be found (for example the plough cannot stay on its skids).
     """
     model = model or build_plough_model(scenario)  # the model's values count, not the deck's
-    speed = model.speed
     vessel = vessel_start(model)
-    motions = _motions(speed)
+    motions = _motions(model.speed)
+    free = _free_coordinates(model)
+    if initial is not None:
+        start = np.append(initial.coordinates, initial.depth_cylinder_command)
+        try:
+            return _solve_from(model, start, vessel, motions, free)
+        except SteadyStateError:
+            pass
+    return _solve_from(model, _initial_guess(model, vessel), vessel, motions, free)
+
+
+def _solve_from(model, start, vessel, motions, free) -> SteadyState:
+    """Newton from ``start`` (coordinates and depth-cylinder command) to equilibrium."""
+    speed = model.speed
     target = model.control.target_depth
     weight = model.geometry.total_submerged_weight
     # forces, then moments about a few metres (x 10), then the arms' and shoes' moments
     scale = np.array([weight] * 3 + [weight * 10.0] * 4 + [weight] * 4)
-    free = _free_coordinates(model)
-    start = _initial_guess(model, vessel)
     held = start[:COORDINATE_COUNT].copy()  # the held shoe pitches (zero) stay as they are
 
     def coordinates(unknowns: np.ndarray) -> np.ndarray:

@@ -19,6 +19,7 @@ ground along it, for the along-KP assessment of :mod:`ploughsim.route_assessment
     dol_reference = "mean_seabed"   # or "bedform_troughs": DoL below the lowest bed nearby
     reference_window = "200 m"      # KP window of the mean or trough level
     slope_resolution = "1 deg"      # spacing of the solved slope table
+    depth_resolution = "0.1 m"      # spacing of the solved depth table
     strength_resolution = 0.1       # spacing of the solved strength table, in ln(multiplier)
     seed = 1                        # Monte Carlo fields
 
@@ -201,6 +202,9 @@ class RouteAssessmentKeys(Section):
     )
     slope_resolution: angle(0.05, 10.0) = Field(  # type: ignore[valid-type]
         default=math.radians(1.0), description="spacing of the solved slope table [rad]"
+    )
+    depth_resolution: quantity("length", ge=0.005, le=1.0) = Field(  # type: ignore[valid-type]
+        default=0.1, description="spacing of the solved depth table, 5 mm to 1 m [m]"
     )
     strength_resolution: float = Field(
         default=0.1, gt=0.0, le=1.0, description="spacing of the strength table in ln [-]"

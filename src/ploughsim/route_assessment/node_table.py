@@ -1,0 +1,75 @@
+r"""The solved table: station inputs on a grid of nodes, interpolated multilinearly.
+
+A station's inputs are its unit, the log strength multiplier :math:`\ln m`, the slope
+angles along and across, and the required share depth. Each continuous input is placed
+on a uniform grid of nodes (steps ``route.strength_resolution``, ``slope_resolution``,
+``slope_resolution``, ``depth_resolution``); a station between nodes takes the
+multilinear blend of the solved channels at the (up to 16) corners of its cell, and a
+station on a node (within :data:`ON_NODE` of a step) takes that node alone. So a route
+whose stations share inputs (one unit on a flat bed, say) costs one steady solve, and
+any route costs as many solves as distinct nodes its stations touch, not one per
+station. The interpolation error is second order in the steps; its size on the
+example's inputs is measured by ``tests/test_route_assessment.py`` against exact solves.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import numpy as np
+
+#: A value within this fraction of a step from a node is on the node.
+ON_NODE = 1e-6
+
+NodeKey = tuple[int, float, float, float, float]  # unit, ln m, along, across, depth
+
+
+def _node(index: int, step: float) -> float:
+    # rounded so that the same node reached from either side is one key
+    return round(index * step, 12)
+
+
+def _axis_corners(value: float, step: float | None) -> list[tuple[float, float]]:
+    if step is None:  # this input exactly, no interpolation
+        return [(round(float(value), 12), 1.0)]
+    position = value / step
+    nearest = round(position)
+    if abs(position - nearest) < ON_NODE:
+        return [(_node(nearest, step), 1.0)]
+    lower = math.floor(position)
+    fraction = position - lower
+    return [(_node(lower, step), 1.0 - fraction), (_node(lower + 1, step), fraction)]
+
+
+def station_corners(unit: int, inputs: Iterable[float], steps: Iterable[float]):
+    """The node keys (unit, ln m, along, across, depth) of a station's cell and their
+    weights (summing to one); a step of None takes that input exactly."""
+    corners: list[tuple[tuple[int, ...], float]] = [((unit,), 1.0)]
+    for value, step in zip(inputs, steps, strict=True):
+        corners = [
+            ((*key, node), weight * node_weight)
+            for key, weight in corners
+            for node, node_weight in _axis_corners(value, step)
+            if weight * node_weight > 0.0
+        ]
+    return corners
+
+
+def blend(corners, values: dict, channels: tuple[str, ...]) -> dict[str, float]:
+    """The weighted sum of the corners' channels (NaN if any corner is unsolved)."""
+    return {
+        name: float(sum(weight * values[key][name] for key, weight in corners)) for name in channels
+    }
+
+
+def dominant(corners) -> tuple:
+    """The corner with the largest weight."""
+    return max(corners, key=lambda corner: corner[1])[0]
+
+
+def as_array(corners_per_station, values: dict, channel: str) -> np.ndarray:
+    """One channel at every station."""
+    return np.array(
+        [sum(w * values[key][channel] for key, w in corners) for corners in corners_per_station]
+    )

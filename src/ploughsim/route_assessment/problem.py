@@ -1,0 +1,165 @@
+"""Everything the quasi-static assessment needs, read once from the deck and its files."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ploughsim.build.geometry import build_mechanism_geometry
+from ploughsim.build.plough_model import build_plough_model
+from ploughsim.deck.errors import DeckError
+from ploughsim.model.assembly import linkage_depth_range
+from ploughsim.route_assessment.geometry import RouteLine, read_route, station_kps
+from ploughsim.route_assessment.ground import GroundModel, build_ground_model
+from ploughsim.route_assessment.seabed_profile import SeabedProfile, sample_seabed
+from ploughsim.route_assessment.station_solve import SpreadLimits
+
+
+@dataclass(frozen=True)
+class PloughLimits:
+    """Maximum share depth [m]; the slope-limit inputs: submerged weight [N], skid
+    friction [-], skid track [m] and CG height above the share tip [m]."""
+
+    maximum_depth: float
+    submerged_weight: float
+    friction_coefficient: float
+    track: float
+    centre_of_gravity_height: float
+
+
+@dataclass(frozen=True)
+class RouteProblem:
+    """The route, its stations, seabed, ground, targets and spread."""
+
+    scenario: object
+    route: RouteLine
+    kp: np.ndarray
+    seabed: SeabedProfile
+    ground: GroundModel
+    target: np.ndarray
+    limits: SpreadLimits
+    plough: PloughLimits
+
+    @property
+    def station_count(self) -> int:
+        return int(self.kp.size)
+
+    @property
+    def steps(self) -> tuple[float, float, float, float]:
+        """Node steps of (ln m, slope along, slope across, depth)."""
+        keys = self.scenario.deck.route
+        return (
+            keys.strength_resolution,
+            keys.slope_resolution,
+            keys.slope_resolution,
+            keys.depth_resolution,
+        )
+
+    def required_depth(self) -> np.ndarray:
+        """Share depth below the local bed for the target DoL, capped at the maximum [m]."""
+        wanted = self.target + self.seabed.height_above_reference
+        return np.clip(wanted, 0.0, self.plough.maximum_depth)
+
+    def station_length(self) -> np.ndarray:
+        """Route length each station stands for (half the way to each neighbour) [m]."""
+        edges = np.concatenate([[self.kp[0]], 0.5 * (self.kp[1:] + self.kp[:-1]), [self.kp[-1]]])
+        return np.diff(edges)
+
+
+def _targets(deck, kp: np.ndarray) -> np.ndarray:
+    target = np.full(kp.shape, np.nan)
+    for section in deck.route.targets:
+        inside = (kp >= section.start_kp - 1e-6) & (kp <= section.end_kp + 1e-6)
+        target[inside & np.isnan(target)] = section.depth_of_lowering
+    if np.any(np.isnan(target)):
+        missing = kp[np.isnan(target)]
+        raise DeckError(
+            [
+                (
+                    "route.targets",
+                    f"must give a target DoL along the whole route; none from KP "
+                    f"{missing[0]:.1f} m to KP {missing[-1]:.1f} m",
+                )
+            ]
+        )
+    return target
+
+
+def _plough_limits(scenario) -> PloughLimits:
+    deck = scenario.deck
+    model = build_plough_model(scenario)
+    geometry = model.geometry
+    _, deepest = linkage_depth_range(build_mechanism_geometry(deck), deck.plough.skids)
+    shoe = geometry.pivot + geometry.hinges[0] + geometry.shoe_centres[0]
+    return PloughLimits(
+        maximum_depth=float(min(deepest, 0.999 * deck.plough.share.height)),
+        submerged_weight=float(geometry.total_submerged_weight),
+        friction_coefficient=float(model.skids.friction_coefficient),
+        track=2.0 * abs(float(shoe[1])),
+        centre_of_gravity_height=float(geometry.body.centre_of_gravity[2]),
+    )
+
+
+def prepare_route(scenario) -> RouteProblem:
+    """Read the route, sample the seabed and ground at the stations, set the spread.
+
+    Raises
+    ------
+    DeckError
+        Naming the key for any route input that cannot be used (see the readers).
+    """
+    deck = scenario.deck
+    keys = deck.route
+    if not keys.is_assessment:
+        raise DeckError([("route.geometry", "give the route file to assess (CSV or GeoJSON)")])
+    folder = scenario.source.parent if scenario.source is not None else Path.cwd()
+    route = read_route(keys.geometry, folder, keys.start_kp)
+    for name, items in (("units", keys.units), ("targets", keys.targets)):
+        for index, item in enumerate(items):
+            for end in ("start_kp", "end_kp"):
+                value = getattr(item, end)
+                if not route.kp[0] - 1e-3 <= value <= route.kp[-1] + 1e-3:
+                    raise DeckError(
+                        [
+                            (
+                                f"route.{name}[{index}].{end}",
+                                f"must lie on the route, KP {route.kp[0]:g} m to "
+                                f"{route.kp[-1]:g} m; got {value:g} m",
+                            )
+                        ]
+                    )
+    kp = station_kps(route, keys.station_spacing)
+    target = _targets(deck, kp)
+    seabed = sample_seabed(deck, folder, route, kp)
+    ground = build_ground_model(deck, scenario, folder, route, kp, float(np.max(target)))
+    return RouteProblem(
+        scenario,
+        route,
+        kp,
+        seabed,
+        ground,
+        target,
+        SpreadLimits.from_deck(deck),
+        _plough_limits(scenario),
+    )
+
+
+def slope_flags(problem: RouteProblem) -> tuple[np.ndarray, np.ndarray]:
+    """Stations whose bed is steeper than the plough holds, along and across.
+
+    Along: the plough slides back with a slack towline where :math:`\\tan\\alpha > \\mu`
+    (:func:`ploughsim.terrain.slope_limits` with no tow force: the line may go slack);
+    across: the uphill skid unloads where :math:`\\tan\\beta > (t/2)/h_G`.
+    """
+    from ploughsim.terrain import slope_limits
+
+    plough = problem.plough
+    height = max(plough.centre_of_gravity_height - float(np.median(problem.target)), 1e-3)
+    limits = slope_limits(
+        plough.submerged_weight, plough.friction_coefficient, plough.track, height, 0.0
+    )
+    along = np.abs(problem.seabed.slope_along) > limits.longitudinal
+    across = np.abs(problem.seabed.slope_across) > limits.transverse
+    return along, across

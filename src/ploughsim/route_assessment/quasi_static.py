@@ -1,0 +1,152 @@
+r"""Quasi-static assessment along KP: each station's steady tow, from the solved table.
+
+For one case (low, best or high estimates, or one Monte Carlo realisation) every station
+gets its strength multiplier :math:`\ln m = \ln m_{CPT} + \ln m_{case}`, its slopes and
+its required share depth; its channels are blended from the table's nodes
+(:mod:`ploughsim.route_assessment.node_table`), each node the decision of
+:mod:`ploughsim.route_assessment.station_solve`. Then:
+
+- achieved DoL :math:`= D - (h - h_r)` and its margin to the target;
+- the duration of a station's length :math:`\ell_i` at its speed, :math:`\ell_i / V_i`,
+  and the cumulative time;
+- flags: insufficient information, speed limited, below target, ride-out, slope along
+  (the plough slides with a slack line) and tipping (across slope or an unloaded skid),
+  no steady state;
+- the governing limit: the spread limit the tow runs at, ``maximum_depth`` where the
+  plough's depth (not the pull) keeps it above the target, or ``none``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ploughsim.route_assessment.node_table import station_corners
+from ploughsim.route_assessment.problem import RouteProblem, slope_flags
+from ploughsim.route_assessment.station_solve import GOVERNING_LIMITS
+
+#: Channels blended from the nodes (the rest are derived here).
+BLENDED = (
+    "speed",
+    "share_depth",
+    "tow_force",
+    "tow_force_vessel",
+    "horizontal_pull",
+    "utilisation",
+    "skid_normal_force_port",
+    "skid_normal_force_starboard",
+    "heel_normal_force",
+    "pitch",
+    "roll",
+)
+FLAGS = (
+    "insufficient_information",
+    "speed_limited",
+    "below_target",
+    "ride_out",
+    "slope",
+    "tipping",
+    "no_steady_state",
+)
+#: DoL shortfall below which a station meets its target [m] (the servo's own precision
+#: is far coarser; this only absorbs rounding).
+DOL_TOLERANCE = 1e-3
+GOVERNING = (*GOVERNING_LIMITS, "maximum_depth", "no_steady_state")
+
+
+def case_log_multiplier(problem: RouteProblem, case: str) -> np.ndarray:
+    """ln m of the low, best or high case at every station."""
+    ground = problem.ground
+    log_multiplier = np.log(ground.cpt_multiplier)
+    if case == "best":
+        return log_multiplier
+    which = 0 if case == "low" else 1
+    ratios = np.array([np.log(r[which]) for r in ground.estimate_ratios])
+    return log_multiplier + ratios[ground.unit]
+
+
+def station_inputs(problem: RouteProblem, log_multiplier: np.ndarray, exact_strength=False):
+    """The node corners of every station for the given ln m (taken exactly, not on the
+    strength grid, with ``exact_strength``: the low / best / high cases)."""
+    depth = problem.required_depth()
+    seabed = problem.seabed
+    steps = problem.steps
+    if exact_strength:
+        steps = (None, *steps[1:])
+    return [
+        station_corners(
+            int(problem.ground.unit[i]),
+            (log_multiplier[i], seabed.slope_along[i], seabed.slope_across[i], depth[i]),
+            steps,
+        )
+        for i in range(problem.station_count)
+    ]
+
+
+def needed_nodes(corners_per_station) -> set:
+    """Every node a case touches."""
+    return {key for corners in corners_per_station for key, _ in corners}
+
+
+def _blend_all(corners_per_station, values: dict, names) -> dict[str, np.ndarray]:
+    """Channels at every station, weights and node values as matrices (one pass)."""
+    keys = sorted({key for corners in corners_per_station for key, _ in corners})
+    column = {key: i for i, key in enumerate(keys)}
+    table = np.array([[values[key][name] for name in names] for key in keys])
+    weights = np.zeros((len(corners_per_station), len(keys)))
+    for row, corners in enumerate(corners_per_station):
+        for key, weight in corners:
+            weights[row, column[key]] += weight
+    blended = weights @ np.nan_to_num(table, nan=0.0)
+    unsolved = weights @ np.isnan(table).astype(float) > 0.0
+    blended[unsolved] = np.nan
+    return {name: blended[:, i] for i, name in enumerate(names)}, weights, keys
+
+
+def evaluate_case(
+    problem: RouteProblem, log_multiplier: np.ndarray, values: dict, exact_strength=False
+) -> dict:
+    """Every station's channels and flags for one case, from the solved nodes ``values``."""
+    corners = station_inputs(problem, log_multiplier, exact_strength)
+    channels, weights, keys = _blend_all(
+        corners, values, (*BLENDED, "ride_out", "governing_limit", "solved")
+    )
+    seabed = problem.seabed
+    limits = problem.limits
+    dol = channels["share_depth"] - seabed.height_above_reference
+    solved = np.isfinite(channels["speed"])
+    ride_out = (channels["ride_out"] > 0.0) | (solved & (channels["share_depth"] <= 0.0))
+    speed = np.where(solved, channels["speed"], np.nan)
+    speed_limited = solved & (speed < limits.set_speed * (1.0 - 1e-6))
+    below = ~solved | (dol < problem.target - DOL_TOLERANCE)
+    along, across = slope_flags(problem)
+    skid = np.minimum(channels["skid_normal_force_port"], channels["skid_normal_force_starboard"])
+    tipping = across | (solved & (skid <= 0.0))
+    insufficient = problem.ground.data_distance > problem.scenario.deck.route.max_data_spacing
+    # the governing limit: the dominant node's limit where the tow runs slow
+    dominant = np.argmax(weights, axis=1)
+    node_limit = np.array([values[keys[i]]["governing_limit"] for i in dominant])
+    governing = np.zeros(problem.station_count, dtype=int)
+    governing[speed_limited] = np.nan_to_num(node_limit[speed_limited], nan=0).astype(int)
+    capped = below & ~speed_limited & solved
+    governing[capped] = GOVERNING.index("maximum_depth")
+    governing[~solved & ~ride_out] = GOVERNING.index("no_steady_state")
+    duration = problem.station_length() / speed
+    duration = np.where(np.isfinite(duration), duration, np.nan)
+    result = {name: channels[name] for name in BLENDED}
+    result.update(
+        speed=speed,
+        depth_of_lowering=np.where(ride_out, 0.0, dol),
+        margin=np.where(ride_out, 0.0, dol) - problem.target,
+        meets_target=(~below & ~ride_out).astype(np.int8),
+        duration=duration,
+        cumulative_time=np.nancumsum(duration),
+        strength_multiplier=np.exp(log_multiplier),
+        governing_limit=governing,
+    )
+    for name, flag in zip(
+        FLAGS,
+        (insufficient, speed_limited, below, ride_out, along, tipping, ~solved & ~ride_out),
+        strict=True,
+    ):
+        result[f"flag_{name}"] = flag.astype(np.int8)
+    return result

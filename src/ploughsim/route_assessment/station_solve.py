@@ -1,0 +1,214 @@
+r"""The quasi-static decision at one set of station inputs: depth and speed the spread holds.
+
+Inputs (a *node* of the solved table): the unit's soil with its varied parameter at a
+value, the bed's slope along and across (a uniform plane: the steady solve's bed), and
+the share depth required for the target DoL, capped at the plough's maximum depth.
+
+1. Steady towing (:func:`ploughsim.steady.steady_state`) at the set speed :math:`V_s`
+   and the required depth. Its utilisation of the spread is
+   :math:`u = \max(P/B,\ T_v/R,\ F/F_r)`: the horizontal pull on the vessel :math:`P`
+   against the bollard pull :math:`B`, the vessel-end tension :math:`T_v` against the
+   winch's render tension :math:`R`, the bridle tow force :math:`F` against the plough's
+   rating :math:`F_r` (each only where the deck gives it). :math:`u \le 1`: done.
+2. Otherwise the tow slows: :math:`u(V) = 1` by Brent's method on
+   :math:`[V_{min}, V_s]`, :math:`V_{min}` the minimum useful speed; for the bollard pull
+   alone this is the bollard-limited steady solve
+   (:func:`ploughsim.vessel.bollard_limited_start`), the resistance falling with speed
+   through the soil's rate term.
+3. If even :math:`u(V_{min}) > 1`, the plough ploughs shallower at :math:`V_{min}`: the
+   deepest depth with :math:`u = 1`, by Brent's method between a shallowest depth
+   (:data:`SHALLOWEST_DEPTH`) and the required depth. If that depth is still too much,
+   the plough cannot cut at all there: flagged ride-out, depth zero.
+
+Assumptions: steady state on a uniform plane bed at each station (no inertia, no
+terrain transients; sandwaves enter through their local slope only); the depth servo
+holds the set depth exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ploughsim.deck.loader import DeckError, Scenario
+from ploughsim.model.towing_limits import horizontal_pull
+from ploughsim.steady import SteadyStateError, steady_state
+
+#: Shallowest depth searched when the pull cannot hold the target even slowly [m].
+SHALLOWEST_DEPTH = 0.1
+#: Relative tolerance of the speed and depth roots [-].
+ROOT_TOLERANCE = 1e-6
+
+#: Governing limit codes, in the order of ``GOVERNING_LIMITS``.
+GOVERNING_LIMITS = ("none", "bollard_pull", "render_tension", "rated_tow_force")
+
+#: The channels a node gives, in this order.
+NODE_CHANNELS = (
+    "speed",
+    "share_depth",
+    "tow_force",
+    "tow_force_vessel",
+    "horizontal_pull",
+    "utilisation",
+    "skid_normal_force_port",
+    "skid_normal_force_starboard",
+    "heel_normal_force",
+    "pitch",
+    "roll",
+    "governing_limit",
+    "speed_limited",
+    "depth_limited",
+    "ride_out",
+    "solved",
+)
+
+
+@dataclass(frozen=True)
+class SpreadLimits:
+    """Bollard pull, render tension, rated tow force [N] (None: no such limit); set and
+    minimum useful speed [m/s]."""
+
+    bollard_pull: float | None
+    render_tension: float | None
+    rated_tow_force: float | None
+    set_speed: float
+    minimum_useful_speed: float
+
+    @classmethod
+    def from_deck(cls, deck) -> SpreadLimits:
+        winch = deck.towline.winch
+        return cls(
+            deck.vessel.bollard_pull,
+            winch.render_tension if winch is not None else None,
+            deck.plough.rated_tow_force,
+            deck.vessel.speed,
+            min(deck.route.minimum_useful_speed, deck.vessel.speed),
+        )
+
+    def ratios(self, steady) -> np.ndarray:
+        """Used share of each limit (bollard, render, rating) [-]; 0 where none is set."""
+        measures = (horizontal_pull(steady), steady.tow_force_vessel, steady.tow_force)
+        limits = (self.bollard_pull, self.render_tension, self.rated_tow_force)
+        return np.array([m / b if b else 0.0 for m, b in zip(measures, limits, strict=True)])
+
+
+def node_scenario(base: Scenario, soil: dict, slope_along: float, slope_across: float) -> Scenario:
+    """The base scenario on a uniform plane bed with the node's soil."""
+    return base.with_changes(
+        {
+            "soil": soil,
+            "seabed.kind": None,
+            "seabed.longitudinal_slope": slope_along,
+            "seabed.transverse_slope": slope_across,
+            "seabed.sandwaves": [],
+            "seabed.features": [],
+            "seabed.bathymetry": None,
+        }
+    )
+
+
+class _WarmSteady:
+    """Steady solves of one node's scenario, each started from the last solution."""
+
+    def __init__(self, scenario: Scenario, initial=None):
+        self.scenario = scenario
+        self.last = initial
+
+    def __call__(self, depth: float, speed: float):
+        changed = self.scenario.with_changes({"control.target_depth": depth, "vessel.speed": speed})
+        self.last = steady_state(changed, initial=self.last)
+        return self.last
+
+
+def _channels(steady, limits: SpreadLimits, flags: dict) -> dict[str, float]:
+    ratios = limits.ratios(steady)
+    utilisation = float(ratios.max())
+    governing = (
+        1 + int(np.argmax(ratios)) if flags["speed_limited"] or flags["depth_limited"] else 0
+    )
+    return {
+        "speed": float(steady.speed),
+        "share_depth": float(steady.share_depth),
+        "tow_force": float(steady.tow_force),
+        "tow_force_vessel": float(steady.tow_force_vessel),
+        "horizontal_pull": horizontal_pull(steady),
+        "utilisation": utilisation,
+        "skid_normal_force_port": float(steady.skid_normal_force[0]),
+        "skid_normal_force_starboard": float(steady.skid_normal_force[1]),
+        "heel_normal_force": float(steady.heel_normal_force),
+        "pitch": float(steady.pitch),
+        "roll": float(steady.roll),
+        "governing_limit": float(governing),
+        "speed_limited": float(flags["speed_limited"]),
+        "depth_limited": float(flags["depth_limited"]),
+        "ride_out": 0.0,
+        "solved": 1.0,
+    }
+
+
+def _failed(reason_code: str) -> dict[str, float]:
+    values = dict.fromkeys(NODE_CHANNELS, math.nan)
+    values.update(solved=0.0, ride_out=1.0 if reason_code == "ride_out" else 0.0)
+    return values
+
+
+def solve_node(
+    base: Scenario,
+    soil: dict,
+    slope_along: float,
+    slope_across: float,
+    depth: float,
+    limits,
+    initial=None,
+) -> dict[str, float]:
+    """The station channels (:data:`NODE_CHANNELS`) at one node, NaN where unsolved,
+    and the node's last steady state (None if none solved).
+
+    ``initial`` is a steady state of a nearby node to start Newton from.
+    """
+    try:
+        scenario = node_scenario(base, soil, slope_along, slope_across)
+    except DeckError:
+        return _failed("deck"), initial
+    solve = _WarmSteady(scenario, initial)
+    return _decide(solve, depth, limits), solve.last
+
+
+def _decide(solve, depth: float, limits) -> dict[str, float]:
+
+    def utilisation(depth_: float, speed: float):
+        steady = solve(depth_, speed)
+        return float(limits.ratios(steady).max()), steady
+
+    try:
+        at_set, steady = utilisation(depth, limits.set_speed)
+        if at_set <= 1.0:
+            return _channels(steady, limits, {"speed_limited": False, "depth_limited": False})
+        slowest, steady_slow = utilisation(depth, limits.minimum_useful_speed)
+        if slowest <= 1.0:
+            speed = brentq(
+                lambda v: utilisation(depth, v)[0] - 1.0,
+                limits.minimum_useful_speed,
+                limits.set_speed,
+                xtol=ROOT_TOLERANCE * limits.set_speed,
+                rtol=1e-10,
+            )
+            steady = utilisation(depth, speed)[1]
+            return _channels(steady, limits, {"speed_limited": True, "depth_limited": False})
+        shallow = min(SHALLOWEST_DEPTH, 0.5 * depth)
+        if utilisation(shallow, limits.minimum_useful_speed)[0] > 1.0:
+            return _failed("ride_out")
+        reached = brentq(
+            lambda d: utilisation(d, limits.minimum_useful_speed)[0] - 1.0,
+            shallow,
+            depth,
+            xtol=ROOT_TOLERANCE * depth,
+            rtol=1e-10,
+        )
+        steady = utilisation(reached, limits.minimum_useful_speed)[1]
+        return _channels(steady, limits, {"speed_limited": True, "depth_limited": True})
+    except (SteadyStateError, DeckError, ValueError, ArithmeticError):
+        return _failed("no_steady_state")
