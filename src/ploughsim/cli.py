@@ -323,6 +323,9 @@ def main(argv: list[str] | None = None) -> int:
     from ploughsim.studies.cli import add_study_commands
 
     add_study_commands(commands)
+    from ploughsim.route_assessment.cli import add_route_command
+
+    add_route_command(commands)
     commands.add_parser("presets", help="list plough and soil presets").set_defaults(
         handler=_presets
     )

@@ -1,0 +1,83 @@
+"""``ploughsim route DECK [--out DIR] [--realisations N] [--workers N] [--scheduler ADDRESS]``.
+
+Exit codes: 0 written; 2 the deck or the route inputs were refused (the message names the
+key; nothing written) or the results folder is unusable; 1 any other failure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+EXIT_DECK_ERROR = 2
+
+
+def add_route_command(subparsers) -> argparse.ArgumentParser:
+    """Add the ``route`` command to the main parser's subcommands."""
+    route = subparsers.add_parser(
+        "route", help="route burial assessment: tow force, DoL, speed, duration along KP"
+    )
+    route.add_argument("deck", help="deck with a [route] geometry, units and targets")
+    route.add_argument("--out", help="results folder (default: <output.directory>/route)")
+    route.add_argument(
+        "--mode",
+        choices=("quasi-static",),
+        default="quasi-static",
+        help="quasi-static: a steady solve per station (dynamic: not yet, see the docs)",
+    )
+    route.add_argument(
+        "--realisations", type=int, default=0, help="Monte Carlo realisations (default 0)"
+    )
+    route.add_argument(
+        "--workers", type=int, help="solve the table on a local Dask cluster of N workers"
+    )
+    route.add_argument("--scheduler", help="address of an existing Dask scheduler to run on")
+    route.add_argument("--quiet", action="store_true", help="no progress bar")
+    route.set_defaults(handler=run_route_command)
+    return route
+
+
+def _refuse(message: str) -> int:
+    print(message, file=sys.stderr)
+    return EXIT_DECK_ERROR
+
+
+def run_route_command(arguments) -> int:
+    """Handler of ``ploughsim route``."""
+    from ploughsim.deck.loader import DeckError, load_scenario
+    from ploughsim.output.folder import OutputFolderError, prepare_output_folder
+    from ploughsim.route_assessment.assessment import assess_route
+    from ploughsim.route_assessment.problem import prepare_route
+    from ploughsim.route_assessment.register import summary_text
+    from ploughsim.route_assessment.writing import write_assessment
+
+    if not 0 <= arguments.realisations <= 100_000:
+        return _refuse(f"--realisations: must be 0 to 100000, got {arguments.realisations}")
+    if arguments.workers is not None and not 1 <= arguments.workers <= 256:
+        return _refuse(f"--workers: must be 1 to 256, got {arguments.workers}")
+    if arguments.workers is not None and arguments.scheduler is not None:
+        return _refuse("--workers: sets a local cluster's size; omit it with --scheduler")
+    try:
+        scenario = load_scenario(arguments.deck)
+        problem = prepare_route(scenario)
+    except DeckError as error:
+        return _refuse(str(error))
+    out = Path(arguments.out) if arguments.out else scenario.output_directory() / "route"
+    try:
+        prepare_output_folder(out)
+    except OutputFolderError as error:
+        return _refuse(f"cannot write results: {error}")
+    dataset = assess_route(
+        scenario,
+        arguments.realisations,
+        workers=arguments.workers,
+        scheduler=arguments.scheduler,
+        store=out / "nodes",
+        progress=not arguments.quiet,
+        problem=problem,
+    )
+    result = write_assessment(dataset, problem, out)
+    print(summary_text(result))
+    print(f"written to {out}: route.nc, register.csv, summary.json, alignment.png, plan.png")
+    return 0

@@ -1,0 +1,204 @@
+"""The KP-range register and the summary of a route assessment, from ``route.nc``.
+
+A register row is a run of stations over which the ground unit, the target DoL, the data
+confidence, whether the best estimate meets the target and its governing limit do not
+change. Its predicted DoL is the least over the range (a section is as good as its
+worst station); with Monte Carlo, ``dol_p50`` is the least per-station median and
+``dol_p90`` the least per-station DoL exceeded in 90 % of the realisations (their 10th
+percentile), and ``probability_meeting_target`` the share of realisations in which every
+station of the range meets the target.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+#: Register columns, in order, with units.
+COLUMNS = (
+    ("start_kp", "m"),
+    ("end_kp", "m"),
+    ("ground_unit", ""),
+    ("data_confidence", ""),
+    ("target_dol", "m"),
+    ("dol_low", "m"),
+    ("dol_best", "m"),
+    ("dol_high", "m"),
+    ("dol_p50", "m"),
+    ("dol_p90", "m"),
+    ("probability_meeting_target", ""),
+    ("peak_tow_force", "kN"),
+    ("mean_tow_force", "kN"),
+    ("peak_utilisation", ""),
+    ("mean_speed", "m/h"),
+    ("minimum_speed", "m/h"),
+    ("duration", "h"),
+    ("flags", ""),
+    ("governing_limit", ""),
+)
+
+
+def _ranges(keys: list[tuple]) -> list[tuple[int, int]]:
+    """(first, last) station index of each run of equal keys."""
+    ranges, start = [], 0
+    for index in range(1, len(keys) + 1):
+        if index == len(keys) or keys[index] != keys[start]:
+            ranges.append((start, index - 1))
+            start = index
+    return ranges
+
+
+def _flags(best: xr.Dataset, part: slice) -> str:
+    names = [name for name in best.data_vars if name.startswith("flag_")]
+    raised = [name.removeprefix("flag_") for name in names if best[name].values[part].any()]
+    return ";".join(raised)
+
+
+def register_rows(dataset: xr.Dataset) -> list[dict]:
+    """One dict per register row (values in the units of :data:`COLUMNS`)."""
+    best = dataset.sel(case="best")
+    kp = dataset["kp"].values
+    names = list(dataset.attrs["unit_names"])
+    limits = list(dataset.attrs["governing_limits"])
+    unit = dataset["unit"].values
+    keys = list(
+        zip(
+            unit,
+            dataset["target_depth_of_lowering"].values,
+            dataset["data_confidence"].values,
+            best["meets_target"].values,
+            best["governing_limit"].values,
+            strict=True,
+        )
+    )
+    monte_carlo = "depth_of_lowering_percentiles" in dataset
+    rows = []
+    for first, last in _ranges(keys):
+        part = slice(first, last + 1)
+        end = kp[min(last + 1, kp.size - 1)] if last + 1 < kp.size else kp[-1]
+        dol = {
+            case: dataset["depth_of_lowering"].sel(case=case).values[part]
+            for case in ("low", "best", "high")
+        }
+        row = {
+            "start_kp": float(kp[first]),
+            "end_kp": float(end),
+            "ground_unit": names[int(unit[first])],
+            "data_confidence": str(dataset["data_confidence"].values[first]),
+            "target_dol": float(dataset["target_depth_of_lowering"].values[first]),
+            "dol_low": float(np.nanmin(dol["low"])),
+            "dol_best": float(np.nanmin(dol["best"])),
+            "dol_high": float(np.nanmin(dol["high"])),
+            "dol_p50": np.nan,
+            "dol_p90": np.nan,
+            "probability_meeting_target": np.nan,
+            "peak_tow_force": float(np.nanmax(best["tow_force"].values[part])) / 1e3,
+            "mean_tow_force": float(np.nanmean(best["tow_force"].values[part])) / 1e3,
+            "peak_utilisation": float(np.nanmax(best["utilisation"].values[part])),
+            "mean_speed": float(np.nanmean(best["speed"].values[part])) * 3600.0,
+            "minimum_speed": float(np.nanmin(best["speed"].values[part])) * 3600.0,
+            "duration": float(np.nansum(best["duration"].values[part])) / 3600.0,
+            "flags": _flags(best, part),
+            "governing_limit": limits[int(best["governing_limit"].values[first])],
+        }
+        if monte_carlo:
+            percentiles = dataset["depth_of_lowering_percentiles"]
+            row["dol_p50"] = float(np.nanmin(percentiles.sel(percentile=50.0).values[part]))
+            row["dol_p90"] = float(np.nanmin(percentiles.sel(percentile=10.0).values[part]))
+            meets = dataset["meets_target_realisations"].values[:, part]
+            row["probability_meeting_target"] = float(np.mean(np.all(meets > 0.5, axis=1)))
+        rows.append(row)
+    return rows
+
+
+def register_csv(rows: list[dict]) -> str:
+    """The register as CSV text, units in the header."""
+    header = ",".join(f"{name} [{units}]" if units else name for name, units in COLUMNS)
+    lines = [header]
+    for row in rows:
+        cells = []
+        for name, _ in COLUMNS:
+            value = row[name]
+            if isinstance(value, float):
+                cells.append("" if np.isnan(value) else f"{value:.6g}")
+            else:
+                cells.append(f'"{value}"' if "," in str(value) else str(value))
+        lines.append(",".join(cells))
+    return "\n".join(lines) + "\n"
+
+
+def summary(dataset: xr.Dataset, rows: list[dict]) -> dict:
+    """Route length, durations, share meeting the target, and the failing sections."""
+    kp = dataset["kp"].values
+    weights = np.diff(
+        np.concatenate([[kp[0]], 0.5 * (kp[1:] + kp[:-1]), [kp[-1]]])
+    )  # the length each station stands for
+    result = {
+        "title": dataset.attrs["title"],
+        "route_length_m": float(kp[-1] - kp[0]),
+        "stations": int(kp.size),
+        "solved_nodes": int(dataset.attrs["solved_nodes"]),
+        "duration_h": {},
+        "share_meeting_target": {},
+    }
+    for case in ("low", "best", "high"):
+        chosen = dataset.sel(case=case)
+        result["duration_h"][case] = float(np.nansum(chosen["duration"].values)) / 3600.0
+        meets = chosen["meets_target"].values > 0.5
+        result["share_meeting_target"][case] = float(np.sum(weights * meets) / np.sum(weights))
+    if "probability_of_meeting_target" in dataset:
+        probability = dataset["probability_of_meeting_target"].values
+        result["realisations"] = int(dataset.attrs["realisations"])
+        result["expected_share_meeting_target"] = float(
+            np.sum(weights * probability) / np.sum(weights)
+        )
+        durations = np.nansum(
+            dataset["speed_realisations"].values ** -1.0 * weights[None, :], axis=1
+        )
+        result["duration_h"]["p50"] = float(np.percentile(durations, 50.0)) / 3600.0
+        result["duration_h"]["p90"] = float(np.percentile(durations, 90.0)) / 3600.0
+    result["failing_sections"] = [
+        {
+            "start_kp": row["start_kp"],
+            "end_kp": row["end_kp"],
+            "ground_unit": row["ground_unit"],
+            "target_dol": row["target_dol"],
+            "dol_best": row["dol_best"],
+            "why": row["governing_limit"] if row["governing_limit"] != "none" else row["flags"],
+            "flags": row["flags"],
+        }
+        for row in rows
+        if row["dol_best"] < row["target_dol"] - 1e-3 or "insufficient_information" in row["flags"]
+    ]
+    return result
+
+
+def summary_text(result: dict) -> str:
+    """The summary as console lines."""
+    lines = [
+        result["title"],
+        f"route length {result['route_length_m'] / 1e3:.3f} km, {result['stations']} stations, "
+        f"{result['solved_nodes']} steady solves",
+        "duration: "
+        + ", ".join(f"{case} {hours:.1f} h" for case, hours in result["duration_h"].items()),
+        "share of the route meeting the target DoL: "
+        + ", ".join(
+            f"{case} {share:.1%}" for case, share in result["share_meeting_target"].items()
+        ),
+    ]
+    if "expected_share_meeting_target" in result:
+        lines.append(
+            f"Monte Carlo ({result['realisations']} realisations): expected share meeting the "
+            f"target {result['expected_share_meeting_target']:.1%}"
+        )
+    failing = result["failing_sections"]
+    lines.append(f"sections not meeting the target or short of data: {len(failing)}")
+    for section in failing[:20]:
+        lines.append(
+            f"  KP {section['start_kp']:9.1f} - {section['end_kp']:9.1f} m  "
+            f"{section['ground_unit']:<16} target {section['target_dol']:.2f} m, best "
+            f"{section['dol_best']:.2f} m: {section['why'] or 'meets'}"
+        )
+    if len(failing) > 20:
+        lines.append(f"  ... and {len(failing) - 20} more (register.csv)")
+    return "\n".join(lines)
