@@ -351,7 +351,7 @@ def steady_state(
         start = np.append(initial.coordinates, initial.depth_cylinder_command)
         try:
             return _solve_from(model, start, vessel, motions, free)
-        except SteadyStateError:
+        except (SteadyStateError, ValueError, ArithmeticError):  # the cold start decides
             pass
     return _solve_from(model, _initial_guess(model, vessel), vessel, motions, free)
 

@@ -19,7 +19,7 @@ ground along it, for the along-KP assessment of :mod:`ploughsim.route_assessment
     dol_reference = "mean_seabed"   # or "bedform_troughs": DoL below the lowest bed nearby
     reference_window = "200 m"      # KP window of the mean or trough level
     slope_resolution = "1 deg"      # spacing of the solved slope table
-    depth_resolution = "0.1 m"      # spacing of the solved depth table
+    depth_resolution = "0.25 m"     # spacing of the solved depth table
     strength_resolution = 0.1       # spacing of the solved strength table, in ln(multiplier)
     seed = 1                        # Monte Carlo fields
 
@@ -60,22 +60,25 @@ from pydantic import Field, model_validator
 
 from ploughsim.deck.quantities import Length, Velocity, angle, quantity
 from ploughsim.deck.section import KeyProblem, Section
+from ploughsim.units import to_si
 
 KP = quantity("length", ge=-1.0e7, le=1.0e7)
 
 #: Tolerance on KP joins between units [m]: survey KPs are given to the millimetre.
 KP_JOIN_TOLERANCE = 1e-3
 
-#: Soil keys a unit may vary (the low / best / high estimates and the random field).
-VARIABLE_PARAMETERS = (
-    "undrained_shear_strength",
-    "static_coefficient",
-    "rate_coefficient",
-    "clay_coefficient",
-    "friction_angle",
-    "submerged_unit_weight",
-    "permeability",
-)
+#: Soil keys a unit may vary (the low / best / high estimates and the random field),
+#: with the dimension their values are given in.
+PARAMETER_DIMENSIONS = {
+    "undrained_shear_strength": "pressure",
+    "static_coefficient": "dimensionless",
+    "rate_coefficient": "dimensionless",
+    "clay_coefficient": "dimensionless",
+    "friction_angle": "angle",
+    "submerged_unit_weight": "unit_weight",
+    "permeability": "permeability",
+}
+VARIABLE_PARAMETERS = tuple(PARAMETER_DIMENSIONS)
 
 
 class GroundUnit(Section):
@@ -90,9 +93,9 @@ class GroundUnit(Section):
     parameter: Literal[VARIABLE_PARAMETERS] | None = Field(  # type: ignore[valid-type]
         default=None, description="the soil key the estimates and the random field act on"
     )
-    low: float | None = Field(default=None, gt=0.0, description="low estimate (SI)")
-    best: float | None = Field(default=None, gt=0.0, description="best estimate (SI)")
-    high: float | None = Field(default=None, gt=0.0, description="high estimate (SI)")
+    low: float | str | None = Field(default=None, description="low estimate, > 0")
+    best: float | str | None = Field(default=None, description="best estimate, > 0")
+    high: float | str | None = Field(default=None, description="high estimate, > 0")
     coefficient_of_variation: float = Field(
         default=0.3, ge=0.0, le=2.0, description="COV of the lognormal field [-]"
     )
@@ -105,15 +108,25 @@ class GroundUnit(Section):
 
     @model_validator(mode="after")
     def _ordered(self) -> GroundUnit:
+        for key in ("low", "best", "high"):
+            value = getattr(self, key)
+            if value is None:
+                continue
+            if self.parameter is None:
+                raise KeyProblem("parameter", "names the soil key that low / best / high give")
+            try:
+                number = to_si(value, PARAMETER_DIMENSIONS[self.parameter])
+            except ValueError as error:
+                raise KeyProblem(key, str(error)) from None
+            if not (math.isfinite(number) and number > 0.0):
+                raise KeyProblem(key, f"must be a number greater than 0, got {value!r}")
+            object.__setattr__(self, key, number)  # SI from here on (the section is frozen)
         if self.end_kp <= self.start_kp:
             raise KeyProblem(
                 "end_kp",
                 f"must be greater than start_kp ({self.start_kp:g} m), got {self.end_kp:g} m",
             )
         estimates = {k: getattr(self, k) for k in ("low", "best", "high")}
-        given = {k: v for k, v in estimates.items() if v is not None}
-        if given and self.parameter is None:
-            raise KeyProblem("parameter", "names the soil key that low / best / high give")
         low, best, high = (estimates[k] for k in ("low", "best", "high"))
         if low is not None and best is not None and low > best:
             raise KeyProblem("low", f"must be at most best ({best:g}), got {low:g}")
@@ -204,7 +217,7 @@ class RouteAssessmentKeys(Section):
         default=math.radians(1.0), description="spacing of the solved slope table [rad]"
     )
     depth_resolution: quantity("length", ge=0.005, le=1.0) = Field(  # type: ignore[valid-type]
-        default=0.1, description="spacing of the solved depth table, 5 mm to 1 m [m]"
+        default=0.25, description="spacing of the solved depth table, 5 mm to 1 m [m]"
     )
     strength_resolution: float = Field(
         default=0.1, gt=0.0, le=1.0, description="spacing of the strength table in ln [-]"

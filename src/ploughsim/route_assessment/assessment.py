@@ -22,6 +22,7 @@ from ploughsim.route_assessment.problem import RouteProblem, prepare_route
 from ploughsim.route_assessment.quasi_static import (
     GOVERNING,
     case_log_multiplier,
+    case_offset,
     evaluate_case,
     needed_nodes,
     station_inputs,
@@ -67,12 +68,16 @@ def _case_values(problem: RouteProblem, realisations: int) -> dict[str, np.ndarr
     return cases
 
 
+def _offset(problem: RouteProblem, case: str):
+    """The strength grid's origin per unit: the case's own estimate (realisations: best)."""
+    return case_offset(problem, case if case in CASES else "best")
+
+
 def solve_table(problem, cases, workers=None, scheduler=None, store=None, progress=False):
     """Solve every node the cases touch; returns (values, corners per case, seconds)."""
     start = time.perf_counter()
     corners = {
-        name: station_inputs(problem, lnm, exact_strength=name in CASES)
-        for name, lnm in cases.items()
+        name: station_inputs(problem, lnm, _offset(problem, name)) for name, lnm in cases.items()
     }
     keys = set().union(*(needed_nodes(c) for c in corners.values()))
     if workers is None and scheduler is None:
@@ -218,7 +223,7 @@ def assess_route(
         store = scenario.output_directory() / "route_nodes"
     values, seconds = solve_table(problem, cases, workers, scheduler, store, progress)
     results = {
-        name: evaluate_case(problem, lnm, values, exact_strength=name in CASES)
+        name: evaluate_case(problem, lnm, values, _offset(problem, name))
         for name, lnm in cases.items()
     }
     return route_dataset(problem, results, len(values), seconds)

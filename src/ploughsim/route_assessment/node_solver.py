@@ -28,10 +28,13 @@ def node_soil(soil: dict, parameter: str | None, best: float | None, log_multipl
 
 
 def _node_arguments(problem, key) -> tuple:
-    unit, log_multiplier, along, across, depth = key
+    unit, log_multiplier, along, depth = key
     ground = problem.ground
     soil = node_soil(ground.soils[unit], ground.parameters[unit], ground.best[unit], log_multiplier)
-    return soil, along, across, min(depth, problem.plough.maximum_depth)
+    # the bed across is level at the node: the across slope only enters the tipping flag;
+    # a grid node outside the plough's depth range is solved at the range's end
+    plough = problem.plough
+    return soil, along, 0.0, float(np.clip(depth, plough.minimum_depth, plough.maximum_depth))
 
 
 def solve_nodes_here(problem, keys) -> dict:
@@ -39,16 +42,23 @@ def solve_nodes_here(problem, keys) -> dict:
     values, last = {}, None
     for key in sorted(keys):  # neighbours in turn: each warm-starts the next
         values[key], last = solve_node(
-            problem.scenario, *_node_arguments(problem, key), problem.limits, last
+            problem.scenario,
+            *_node_arguments(problem, key),
+            problem.limits,
+            last,
+            problem.plough.minimum_depth,
         )
     return values
 
 
-def node_case(point, deck_json: str, deck_source: str, nodes: str, limits: tuple) -> dict:
+def node_case(
+    point, deck_json: str, deck_source: str, nodes: str, limits: tuple, shallowest: float
+) -> dict:
     """Dask case: solve node ``point['node']`` of the JSON list ``nodes``."""
     scenario = Scenario.from_canonical_json(deck_json, deck_source)
     soil, along, across, depth = json.loads(nodes)[int(point["node"])]
-    return solve_node(scenario, soil, along, across, depth, SpreadLimits(*limits))[0]
+    limits = SpreadLimits(*limits)
+    return solve_node(scenario, soil, along, across, depth, limits, None, shallowest)[0]
 
 
 def solve_nodes_on_dask(problem, keys, store: Path, workers, scheduler, progress) -> dict:
@@ -70,6 +80,7 @@ def solve_nodes_on_dask(problem, keys, store: Path, workers, scheduler, progress
             limits.set_speed,
             limits.minimum_useful_speed,
         ),
+        shallowest=problem.plough.minimum_depth,
     )
     provenance = {
         **scenario_provenance(problem.scenario),

@@ -1,10 +1,10 @@
 r"""The solved table: station inputs on a grid of nodes, interpolated multilinearly.
 
 A station's inputs are its unit, the log strength multiplier :math:`\ln m`, the slope
-angles along and across, and the required share depth. Each continuous input is placed
+angle along the route and the required share depth. Each continuous input is placed
 on a uniform grid of nodes (steps ``route.strength_resolution``, ``slope_resolution``,
-``slope_resolution``, ``depth_resolution``); a station between nodes takes the
-multilinear blend of the solved channels at the (up to 16) corners of its cell, and a
+``depth_resolution``); a station between nodes takes the multilinear blend of the
+solved channels at the (up to 8) corners of its cell, and a
 station on a node (within :data:`ON_NODE` of a step) takes that node alone. So a route
 whose stations share inputs (one unit on a flat bed, say) costs one steady solve, and
 any route costs as many solves as distinct nodes its stations touch, not one per
@@ -22,7 +22,7 @@ import numpy as np
 #: A value within this fraction of a step from a node is on the node.
 ON_NODE = 1e-6
 
-NodeKey = tuple[int, float, float, float, float]  # unit, ln m, along, across, depth
+NodeKey = tuple[int, float, float, float]  # unit, ln m, slope along, share depth
 
 
 def _node(index: int, step: float) -> float:
@@ -30,27 +30,35 @@ def _node(index: int, step: float) -> float:
     return round(index * step, 12)
 
 
-def _axis_corners(value: float, step: float | None) -> list[tuple[float, float]]:
-    if step is None:  # this input exactly, no interpolation
-        return [(round(float(value), 12), 1.0)]
-    position = value / step
+def _axis_corners(value: float, step: float, origin: float) -> list[tuple[float, float]]:
+    position = (value - origin) / step
     nearest = round(position)
     if abs(position - nearest) < ON_NODE:
-        return [(_node(nearest, step), 1.0)]
+        return [(_node(nearest, step, origin), 1.0)]
     lower = math.floor(position)
     fraction = position - lower
-    return [(_node(lower, step), 1.0 - fraction), (_node(lower + 1, step), fraction)]
+    return [
+        (_node(lower, step, origin), 1.0 - fraction),
+        (_node(lower + 1, step, origin), fraction),
+    ]
 
 
-def station_corners(unit: int, inputs: Iterable[float], steps: Iterable[float]):
-    """The node keys (unit, ln m, along, across, depth) of a station's cell and their
-    weights (summing to one); a step of None takes that input exactly."""
-    corners: list[tuple[tuple[int, ...], float]] = [((unit,), 1.0)]
-    for value, step in zip(inputs, steps, strict=True):
+def _node(index: int, step: float, origin: float) -> float:
+    # rounded so that the same node reached from either side is one key
+    return round(origin + index * step, 12)
+
+
+def station_corners(unit: int, inputs: Iterable[float], steps: Iterable[float], origins):
+    """The node keys (unit, ln m, slope along, depth) of a station's cell and their
+    weights (summing to one). Each input's grid is ``origin + k step``: a case whose
+    inputs sit on its origins (a uniform unit's low, best or high estimate on a flat
+    bed) is solved exactly there."""
+    corners: list[tuple[tuple, float]] = [((unit,), 1.0)]
+    for value, step, origin in zip(inputs, steps, origins, strict=True):
         corners = [
             ((*key, node), weight * node_weight)
             for key, weight in corners
-            for node, node_weight in _axis_corners(value, step)
+            for node, node_weight in _axis_corners(value, step, origin)
             if weight * node_weight > 0.0
         ]
     return corners

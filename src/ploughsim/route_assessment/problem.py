@@ -10,6 +10,7 @@ import numpy as np
 from ploughsim.build.geometry import build_mechanism_geometry
 from ploughsim.build.plough_model import build_plough_model
 from ploughsim.deck.errors import DeckError
+from ploughsim.depth_range import solved_depth_range
 from ploughsim.model.assembly import linkage_depth_range
 from ploughsim.route_assessment.geometry import RouteLine, read_route, station_kps
 from ploughsim.route_assessment.ground import GroundModel, build_ground_model
@@ -19,9 +20,11 @@ from ploughsim.route_assessment.station_solve import SpreadLimits
 
 @dataclass(frozen=True)
 class PloughLimits:
-    """Maximum share depth [m]; the slope-limit inputs: submerged weight [N], skid
-    friction [-], skid track [m] and CG height above the share tip [m]."""
+    """Shallowest and deepest share depth of steady towing [m]; the slope-limit inputs:
+    submerged weight [N], skid friction [-], skid track [m] and CG height above the
+    share tip [m]."""
 
+    minimum_depth: float
     maximum_depth: float
     submerged_weight: float
     friction_coefficient: float
@@ -47,20 +50,17 @@ class RouteProblem:
         return int(self.kp.size)
 
     @property
-    def steps(self) -> tuple[float, float, float, float]:
-        """Node steps of (ln m, slope along, slope across, depth)."""
+    def steps(self) -> tuple[float, float, float]:
+        """Node steps of (ln m, slope along, depth)."""
         keys = self.scenario.deck.route
-        return (
-            keys.strength_resolution,
-            keys.slope_resolution,
-            keys.slope_resolution,
-            keys.depth_resolution,
-        )
+        return (keys.strength_resolution, keys.slope_resolution, keys.depth_resolution)
 
     def required_depth(self) -> np.ndarray:
-        """Share depth below the local bed for the target DoL, capped at the maximum [m]."""
+        """Share depth below the local bed for the target DoL, within the plough's
+        range [m]: deeper than the maximum it cannot cut; shallower than the minimum the
+        skid linkage cannot lift the share, so it cuts its minimum (deeper than needed)."""
         wanted = self.target + self.seabed.height_above_reference
-        return np.clip(wanted, 0.0, self.plough.maximum_depth)
+        return np.clip(wanted, self.plough.minimum_depth, self.plough.maximum_depth)
 
     def station_length(self) -> np.ndarray:
         """Route length each station stands for (half the way to each neighbour) [m]."""
@@ -87,14 +87,37 @@ def _targets(deck, kp: np.ndarray) -> np.ndarray:
     return target
 
 
-def _plough_limits(scenario) -> PloughLimits:
+#: Within this of the linkage's depth limits [m] the steady solve decides the range (the
+#: contacts' sinkage and the pitch move it by some centimetres; a failing steady solve
+#: costs ten times a good one, so the nodes must stay inside it).
+LINKAGE_MARGIN = 0.15
+
+
+def _plough_limits(scenario, first_soil: dict, wanted: np.ndarray, step: float) -> PloughLimits:
+    """The plough's depth range and its slope inputs.
+
+    The range is the linkage's (:func:`ploughsim.model.assembly.linkage_depth_range`,
+    below the share's height) unless the required depths, widened by one table step,
+    come within :data:`LINKAGE_MARGIN` of it; then it is the range the steady solve
+    finds (:func:`ploughsim.depth_range.solved_depth_range`, in the first unit's soil:
+    the linkage and the contacts set it far more than the soil).
+    """
     deck = scenario.deck
     model = build_plough_model(scenario)
     geometry = model.geometry
-    _, deepest = linkage_depth_range(build_mechanism_geometry(deck), deck.plough.skids)
+    shallowest, deepest = linkage_depth_range(build_mechanism_geometry(deck), deck.plough.skids)
+    deepest = min(deepest, 0.999 * deck.plough.share.height)
+    near = (np.min(wanted) - step < shallowest + LINKAGE_MARGIN) or (
+        np.max(wanted) + step > deepest - LINKAGE_MARGIN
+    )
+    if near:
+        found = solved_depth_range(scenario.with_changes({"soil": first_soil}))
+        if found is not None:
+            shallowest, deepest = found
     shoe = geometry.pivot + geometry.hinges[0] + geometry.shoe_centres[0]
     return PloughLimits(
-        maximum_depth=float(min(deepest, 0.999 * deck.plough.share.height)),
+        minimum_depth=float(shallowest),
+        maximum_depth=float(deepest),
         submerged_weight=float(geometry.total_submerged_weight),
         friction_coefficient=float(model.skids.friction_coefficient),
         track=2.0 * abs(float(shoe[1])),
@@ -142,7 +165,12 @@ def prepare_route(scenario) -> RouteProblem:
         ground,
         target,
         SpreadLimits.from_deck(deck),
-        _plough_limits(scenario),
+        _plough_limits(
+            scenario,
+            ground.soils[0],
+            target + seabed.height_above_reference,
+            keys.depth_resolution,
+        ),
     )
 
 

@@ -53,30 +53,32 @@ DOL_TOLERANCE = 1e-3
 GOVERNING = (*GOVERNING_LIMITS, "maximum_depth", "no_steady_state")
 
 
+def case_offset(problem: RouteProblem, case: str) -> np.ndarray:
+    """ln(estimate / best) of the low, best or high case, per unit."""
+    if case == "best":
+        return np.zeros(len(problem.ground.names))
+    which = 0 if case == "low" else 1
+    return np.log([ratios[which] for ratios in problem.ground.estimate_ratios])
+
+
 def case_log_multiplier(problem: RouteProblem, case: str) -> np.ndarray:
     """ln m of the low, best or high case at every station."""
-    ground = problem.ground
-    log_multiplier = np.log(ground.cpt_multiplier)
-    if case == "best":
-        return log_multiplier
-    which = 0 if case == "low" else 1
-    ratios = np.array([np.log(r[which]) for r in ground.estimate_ratios])
-    return log_multiplier + ratios[ground.unit]
+    return np.log(problem.ground.cpt_multiplier) + case_offset(problem, case)[problem.ground.unit]
 
 
-def station_inputs(problem: RouteProblem, log_multiplier: np.ndarray, exact_strength=False):
-    """The node corners of every station for the given ln m (taken exactly, not on the
-    strength grid, with ``exact_strength``: the low / best / high cases)."""
+def station_inputs(problem: RouteProblem, log_multiplier: np.ndarray, offset=None):
+    """The node corners of every station for the given ln m; the strength grid of each
+    unit starts at ``offset[unit]`` (the case's ln(estimate / best); default zero)."""
     depth = problem.required_depth()
     seabed = problem.seabed
-    steps = problem.steps
-    if exact_strength:
-        steps = (None, *steps[1:])
+    offset = np.zeros(len(problem.ground.names)) if offset is None else offset
+    unit = problem.ground.unit
     return [
         station_corners(
-            int(problem.ground.unit[i]),
-            (log_multiplier[i], seabed.slope_along[i], seabed.slope_across[i], depth[i]),
-            steps,
+            int(unit[i]),
+            (log_multiplier[i], seabed.slope_along[i], depth[i]),
+            problem.steps,
+            (offset[unit[i]], 0.0, 0.0),
         )
         for i in range(problem.station_count)
     ]
@@ -103,10 +105,11 @@ def _blend_all(corners_per_station, values: dict, names) -> dict[str, np.ndarray
 
 
 def evaluate_case(
-    problem: RouteProblem, log_multiplier: np.ndarray, values: dict, exact_strength=False
+    problem: RouteProblem, log_multiplier: np.ndarray, values: dict, offset=None
 ) -> dict:
-    """Every station's channels and flags for one case, from the solved nodes ``values``."""
-    corners = station_inputs(problem, log_multiplier, exact_strength)
+    """Every station's channels and flags for one case, from the solved nodes ``values``
+    (``offset`` as for :func:`station_inputs`)."""
+    corners = station_inputs(problem, log_multiplier, offset)
     channels, weights, keys = _blend_all(
         corners, values, (*BLENDED, "ride_out", "governing_limit", "solved")
     )

@@ -7,9 +7,10 @@ direction :math:`\hat t` and :math:`\hat n` its left normal (to port), the slope
 :math:`\tan\alpha = \nabla h\cdot\hat t` along and :math:`\tan\beta = \nabla h\cdot\hat n`
 across.
 
-The depth of lowering (DoL) is measured from a reference level :math:`h_r`: the running
-mean of the bed over ``route.reference_window`` (``mean_seabed``) or its running minimum
-(``bedform_troughs``, a level below the mobile bedforms). The share must then cut
+The depth of lowering (DoL) is measured from a reference level :math:`h_r`: the mean
+bed over ``route.reference_window`` (``mean_seabed``, a moving quadratic fit) or the
+bedform troughs (``bedform_troughs``, a level below the mobile bedforms); see
+:func:`reference_level`. The share must then cut
 :math:`D = \mathrm{DoL} + (h - h_r)` below the local bed, and a cut :math:`D` gives
 :math:`\mathrm{DoL} = D - (h - h_r)`. On a flat bed :math:`h_r = h` and DoL is the share
 depth.
@@ -21,7 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.ndimage import minimum_filter1d, uniform_filter1d
+from scipy.ndimage import minimum_filter1d
+from scipy.signal import savgol_filter
 
 from ploughsim.build.terrain import build_seabed
 from ploughsim.deck.errors import DeckError
@@ -91,10 +93,23 @@ def sample_seabed(deck, folder: Path, route: RouteLine, kp: np.ndarray) -> Seabe
     tangent_x, tangent_y = route.tangent(kp)
     along = np.arctan(gradient_x * tangent_x + gradient_y * tangent_y)
     across = np.arctan(-gradient_x * tangent_y + gradient_y * tangent_x)
+    return SeabedProfile(height, along, across, reference_level(height, kp, keys), x, y)
+
+
+def reference_level(height: np.ndarray, kp: np.ndarray, keys) -> np.ndarray:
+    """The DoL reference level at each station [m].
+
+    The mean seabed is a moving quadratic fit over the window (Savitzky-Golay): it
+    averages bedforms shorter than the window out but follows slopes and their bends,
+    which a moving average would cut across. The trough level is that mean plus the
+    moving minimum of the bed's departure from it.
+    """
     spacing = float(np.median(np.diff(kp))) if kp.size > 1 else 1.0
-    window = max(1, int(round(keys.reference_window / spacing)) | 1)  # odd, centred
-    if keys.dol_reference == "mean_seabed":
-        reference = uniform_filter1d(height, window, mode="nearest")
+    window = int(round(keys.reference_window / spacing)) | 1  # odd, centred
+    if window < 5 or kp.size < window:
+        mean = np.full(height.shape, float(np.mean(height))) if kp.size < window else height
     else:
-        reference = minimum_filter1d(height, window, mode="nearest")
-    return SeabedProfile(height, along, across, reference, x, y)
+        mean = savgol_filter(height, window, 2, mode="interp")
+    if keys.dol_reference == "mean_seabed":
+        return mean
+    return mean + minimum_filter1d(height - mean, max(window, 1), mode="nearest")

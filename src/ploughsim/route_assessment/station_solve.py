@@ -16,9 +16,10 @@ the share depth required for the target DoL, capped at the plough's maximum dept
    (:func:`ploughsim.vessel.bollard_limited_start`), the resistance falling with speed
    through the soil's rate term.
 3. If even :math:`u(V_{min}) > 1`, the plough ploughs shallower at :math:`V_{min}`: the
-   deepest depth with :math:`u = 1`, by Brent's method between a shallowest depth
-   (:data:`SHALLOWEST_DEPTH`) and the required depth. If that depth is still too much,
-   the plough cannot cut at all there: flagged ride-out, depth zero.
+   deepest depth with :math:`u = 1`, by Brent's method between the plough's shallowest
+   depth of steady towing and the required depth. If even the shallowest is too much,
+   the spread cannot tow the plough there at a useful speed: flagged ride-out (the
+   share would be pulled out), depth zero.
 
 Assumptions: steady state on a uniform plane bed at each station (no inertia, no
 terrain transients; sandwaves enter through their local slope only); the depth servo
@@ -37,8 +38,6 @@ from ploughsim.deck.loader import DeckError, Scenario
 from ploughsim.model.towing_limits import horizontal_pull
 from ploughsim.steady import SteadyStateError, steady_state
 
-#: Shallowest depth searched when the pull cannot hold the target even slowly [m].
-SHALLOWEST_DEPTH = 0.1
 #: Relative tolerance of the speed and depth roots [-].
 ROOT_TOLERANCE = 1e-6
 
@@ -110,8 +109,15 @@ def node_scenario(base: Scenario, soil: dict, slope_along: float, slope_across: 
     )
 
 
+#: Largest change of depth over which a solution warm-starts the next solve [m]:
+#: measured, a start 0.3 m or more away costs 3 to 10 times a cold start (Newton's
+#: backtracking from a poor start), one at the same depth a fifth of it.
+WARM_START_DEPTH = 0.02
+
+
 class _WarmSteady:
-    """Steady solves of one node's scenario, each started from the last solution."""
+    """Steady solves of one node's scenario, each started from the last solution when
+    that is at nearly the same depth."""
 
     def __init__(self, scenario: Scenario, initial=None):
         self.scenario = scenario
@@ -119,7 +125,8 @@ class _WarmSteady:
 
     def __call__(self, depth: float, speed: float):
         changed = self.scenario.with_changes({"control.target_depth": depth, "vessel.speed": speed})
-        self.last = steady_state(changed, initial=self.last)
+        near = self.last is not None and abs(self.last.share_depth - depth) <= WARM_START_DEPTH
+        self.last = steady_state(changed, initial=self.last if near else None)
         return self.last
 
 
@@ -163,21 +170,23 @@ def solve_node(
     depth: float,
     limits,
     initial=None,
+    shallowest: float = 0.1,
 ) -> dict[str, float]:
     """The station channels (:data:`NODE_CHANNELS`) at one node, NaN where unsolved,
     and the node's last steady state (None if none solved).
 
-    ``initial`` is a steady state of a nearby node to start Newton from.
+    ``initial`` is a steady state of a nearby node to start Newton from; ``shallowest``
+    the plough's shallowest depth of steady towing [m].
     """
     try:
         scenario = node_scenario(base, soil, slope_along, slope_across)
     except DeckError:
         return _failed("deck"), initial
     solve = _WarmSteady(scenario, initial)
-    return _decide(solve, depth, limits), solve.last
+    return _decide(solve, depth, limits, shallowest), solve.last
 
 
-def _decide(solve, depth: float, limits) -> dict[str, float]:
+def _decide(solve, depth: float, limits, shallowest: float) -> dict[str, float]:
 
     def utilisation(depth_: float, speed: float):
         steady = solve(depth_, speed)
@@ -198,8 +207,8 @@ def _decide(solve, depth: float, limits) -> dict[str, float]:
             )
             steady = utilisation(depth, speed)[1]
             return _channels(steady, limits, {"speed_limited": True, "depth_limited": False})
-        shallow = min(SHALLOWEST_DEPTH, 0.5 * depth)
-        if utilisation(shallow, limits.minimum_useful_speed)[0] > 1.0:
+        shallow = min(shallowest, depth)
+        if shallow >= depth or utilisation(shallow, limits.minimum_useful_speed)[0] > 1.0:
             return _failed("ride_out")
         reached = brentq(
             lambda d: utilisation(d, limits.minimum_useful_speed)[0] - 1.0,
