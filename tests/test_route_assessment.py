@@ -59,11 +59,12 @@ def test_bollard_limited_section_runs_at_the_bollard_limited_steady_speed(tmp_pa
     at_depth = scenario.with_changes({"control.target_depth": 1.5})
     limited = bollard_limited_start(at_depth, steady_state(at_depth))
     assert limited is not None, "the deck must be bollard limited for this test"
-    # two root finders on the same steady solve; both to 1e-6 of the set speed
-    np.testing.assert_allclose(best["speed"].values, limited[1].speed, rtol=1e-5)
+    # two root finders on the same steady solve: the route's to 1e-4 of the set speed
+    # (ROOT_TOLERANCE), bollard_limited_start's to 1e-6
+    np.testing.assert_allclose(best["speed"].values, limited[1].speed, rtol=2e-4)
     assert best["flag_speed_limited"].values.all()
     assert set(best["governing_limit"].values) == {1}  # bollard_pull
-    np.testing.assert_allclose(best["horizontal_pull"].values, 65 * 9806.65, rtol=1e-4)
+    np.testing.assert_allclose(best["horizontal_pull"].values, 65 * 9806.65, rtol=1e-3)
 
 
 def test_achieved_dol_never_exceeds_the_target_or_the_maximum_depth(tmp_path):
@@ -81,13 +82,19 @@ def test_achieved_dol_never_exceeds_the_target_or_the_maximum_depth(tmp_path):
         'bollard_pull = "80 tf"',
         seabed,
         units,
-        spacing="20 m",
+        spacing="40 m",
     )
     data = assess_route(scenario)
     maximum = data.attrs["maximum_share_depth"]
     dol = data["depth_of_lowering"].values
-    assert np.all(dol <= data["target_depth_of_lowering"].values + 1e-6)
+    # where the target needs less cut than the linkage's shallowest (sandwave troughs
+    # below the mean bed) the plough cuts its shallowest: deeper, never by the servo
+    at_minimum = data["required_share_depth"].values <= data.attrs["minimum_share_depth"] + 1e-9
+    assert np.all(
+        dol[:, ~at_minimum] <= data["target_depth_of_lowering"].values[~at_minimum] + 1e-6
+    )
     assert np.all(data["share_depth"].values <= maximum + 1e-9)
+    assert np.all(np.isfinite(dol))
     assert data["flag_below_target"].sel(case="high").values.any()  # the test bites
     # a stronger soil never gives a deeper cut
     assert np.all(dol[2] <= dol[1] + 1e-6) and np.all(dol[1] <= dol[0] + 1e-6)

@@ -184,6 +184,7 @@ def route_dataset(problem: RouteProblem, results: dict[str, dict], nodes: int, s
         "deck": problem.scenario.canonical_json,
         "unit_names": list(problem.ground.names),
         "governing_limits": list(GOVERNING),
+        "minimum_share_depth": problem.plough.minimum_depth,
         "maximum_share_depth": problem.plough.maximum_depth,
         "set_speed": limits.set_speed,
         "minimum_useful_speed": limits.minimum_useful_speed,

@@ -68,7 +68,9 @@ def case_log_multiplier(problem: RouteProblem, case: str) -> np.ndarray:
 
 def station_inputs(problem: RouteProblem, log_multiplier: np.ndarray, offset=None):
     """The node corners of every station for the given ln m; the strength grid of each
-    unit starts at ``offset[unit]`` (the case's ln(estimate / best); default zero)."""
+    unit starts at ``offset[unit]`` (the case's ln(estimate / best); default zero), the
+    slope grid at level and the depth grid at the station's target DoL (so a flat
+    station at its target is on a node)."""
     depth = problem.required_depth()
     seabed = problem.seabed
     offset = np.zeros(len(problem.ground.names)) if offset is None else offset
@@ -78,7 +80,7 @@ def station_inputs(problem: RouteProblem, log_multiplier: np.ndarray, offset=Non
             int(unit[i]),
             (log_multiplier[i], seabed.slope_along[i], depth[i]),
             problem.steps,
-            (offset[unit[i]], 0.0, 0.0),
+            (offset[unit[i]], 0.0, problem.target[i]),
         )
         for i in range(problem.station_count)
     ]

@@ -38,8 +38,9 @@ from ploughsim.deck.loader import DeckError, Scenario
 from ploughsim.model.towing_limits import horizontal_pull
 from ploughsim.steady import SteadyStateError, steady_state
 
-#: Relative tolerance of the speed and depth roots [-].
-ROOT_TOLERANCE = 1e-6
+#: Relative tolerance of the speed and depth roots [-]: 0.03 m/h at 300 m/h, 0.15 mm at
+#: 1.5 m, far inside what a survey or a soil estimate can tell apart.
+ROOT_TOLERANCE = 1e-4
 
 #: Governing limit codes, in the order of ``GOVERNING_LIMITS``.
 GOVERNING_LIMITS = ("none", "bollard_pull", "render_tension", "rated_tow_force")

@@ -1,0 +1,149 @@
+"""Route assessment timings: quasi-static 10 km at 10 m stations, and Monte Carlo on Dask.
+
+Usage::
+
+    .venv/bin/python benchmarks/route_assessment.py [--realisations 200] [--skip-monte-carlo]
+
+The route is 10 km in three units (sand, soft clay, firm clay), with a 25 deg bend and a
+2 deg slope over 300 m, a bollard pull that slows the tow in the firm clay, two target
+sections; stations every 10 m (1001 stations). Printed: wall time, stations, steady
+solves (table nodes), and for Monte Carlo the wall time on 1 and 2 local Dask workers
+and their ratio. Measured in one run, on whatever else the machine is doing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import tempfile
+import time
+from pathlib import Path
+
+DECK = """\
+title = "benchmark: 10 km route, three units"
+[plough]
+preset = "pipeline-plough-180t"
+[soil]
+preset = "soft-clay"
+[seabed]
+water_depth = "60 m"
+[[seabed.features]]
+kind = "step"
+position = "7000 m"
+height = "-10 m"
+width = "300 m"
+[towline]
+kind = "elastic"
+length = "250 m"
+axial_stiffness = "250 MN"
+damping = 1.0e5
+[vessel]
+speed = "300 m/h"
+tow_point_height = "65 m"
+bollard_pull = "90 tf"
+[control]
+target_depth = "1.5 m"
+[solver]
+duration = "60 s"
+time_step = "10 ms"
+[route]
+geometry = "route.csv"
+station_spacing = "10 m"
+max_data_spacing = "2 km"
+minimum_useful_speed = "80 m/h"
+[[route.units]]
+name = "sand"
+start_kp = 0
+end_kp = 3500
+soil = { preset = "dense-sand" }
+parameter = "static_coefficient"
+low = 2.4
+best = 3.0
+high = 3.6
+coefficient_of_variation = 0.15
+correlation_length = "40 m"
+sample_kps = [1000, 2500]
+[[route.units]]
+name = "soft clay"
+start_kp = 3500
+end_kp = 7000
+soil = { preset = "soft-clay" }
+parameter = "undrained_shear_strength"
+low = "4 kPa"
+best = "6 kPa"
+high = "8 kPa"
+sample_kps = [4500, 6000]
+[[route.units]]
+name = "firm clay"
+start_kp = 7000
+end_kp = 10000
+soil = { preset = "firm-clay" }
+parameter = "undrained_shear_strength"
+low = "9 kPa"
+best = "12 kPa"
+high = "16 kPa"
+sample_kps = [8000, 9500]
+[[route.targets]]
+start_kp = 0
+end_kp = 5000
+depth_of_lowering = "1.5 m"
+[[route.targets]]
+start_kp = 5000
+end_kp = 10000
+depth_of_lowering = "1.2 m"
+"""
+
+
+def write_benchmark_deck(folder: Path) -> Path:
+    """The benchmark deck and its 10 km route (east, a 25 deg bend at KP 5 km, east-north-east)."""
+    x, y, heading, kp = 0.0, 0.0, 0.0, 0.0
+    rows = [(0.0, 0.0, 0.0)]
+    for length, turn in [(4850.0, 0.0)] + [(30.0, 2.5)] * 10 + [(4850.0, 0.0)]:
+        heading += math.radians(turn)
+        x, y, kp = x + length * math.cos(heading), y + length * math.sin(heading), kp + length
+        rows.append((kp, x, y))
+    lines = ["kp,easting,northing"] + [f"{k:.3f},{600000 + e:.3f},{6000000 + n:.3f}" for k, e, n in rows]
+    (folder / "route.csv").write_text("\n".join(lines) + "\n")
+    (folder / "deck.toml").write_text(DECK)
+    return folder / "deck.toml"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--realisations", type=int, default=200)
+    parser.add_argument("--skip-monte-carlo", action="store_true")
+    arguments = parser.parse_args()
+    from ploughsim.deck.loader import load_scenario
+    from ploughsim.route_assessment.assessment import assess_route
+
+    with tempfile.TemporaryDirectory() as folder:
+        scenario = load_scenario(write_benchmark_deck(Path(folder)))
+        start = time.perf_counter()
+        data = assess_route(scenario)
+        wall = time.perf_counter() - start
+        print(
+            f"quasi-static, low/best/high: {data.sizes['kp']} stations, "
+            f"{data.attrs['solved_nodes']} steady-solve nodes, {wall:.1f} s wall "
+            f"(table {data.attrs['table_seconds']:.1f} s)"
+        )
+        if arguments.skip_monte_carlo:
+            return
+        times = {}
+        for workers in (1, 2):
+            start = time.perf_counter()
+            data = assess_route(
+                scenario,
+                arguments.realisations,
+                workers=workers,
+                store=Path(folder) / f"nodes_{workers}",
+            )
+            times[workers] = time.perf_counter() - start
+            print(
+                f"Monte Carlo, {arguments.realisations} realisations, {workers} worker(s): "
+                f"{data.attrs['solved_nodes']} nodes, {times[workers]:.1f} s wall"
+            )
+        print(f"2 workers against 1: {times[1] / times[2]:.2f}x")
+
+
+if __name__ == "__main__":
+    main()
