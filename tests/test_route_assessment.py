@@ -128,7 +128,7 @@ def test_fields_have_the_input_correlation_length_and_are_repeatable():
     lags = np.arange(1, 40)
     rho = np.array([np.mean(fields[:, lag:] * fields[:, :-lag]) for lag in lags])
     # the scale of fluctuation is twice the lag where rho falls to 1/e (rho = e^(-2 tau/theta))
-    tau = np.interp(-1.0, -np.log(rho), lags * 5.0)
+    tau = np.interp(1.0, -np.log(rho), lags * 5.0)
     assert 2.0 * tau == pytest.approx(scale, rel=0.2)
     assert np.std(fields) == pytest.approx(1.0, rel=0.05)
 

@@ -30,17 +30,26 @@ def _node(index: int, step: float) -> float:
     return round(index * step, 12)
 
 
-def _axis_corners(value: float, step: float, origin: float) -> list[tuple[float, float]]:
+def _axis_corners(value: float, step: float, origin: float, bounds=None):
+    """Nodes and weights of one input; nodes outside ``bounds`` are moved onto them and
+    the weights taken on the moved nodes, so the blend stays exact at the bounds."""
     position = (value - origin) / step
     nearest = round(position)
     if abs(position - nearest) < ON_NODE:
-        return [(_node(nearest, step, origin), 1.0)]
-    lower = math.floor(position)
-    fraction = position - lower
-    return [
-        (_node(lower, step, origin), 1.0 - fraction),
-        (_node(lower + 1, step, origin), fraction),
-    ]
+        nodes = [_node(nearest, step, origin)]
+    else:
+        lower = math.floor(position)
+        nodes = [_node(lower, step, origin), _node(lower + 1, step, origin)]
+    if bounds is not None:
+        nodes = sorted({round(min(max(node, bounds[0]), bounds[1]), 12) for node in nodes})
+    if len(nodes) == 1:
+        return [(nodes[0], 1.0)]
+    fraction = (value - nodes[0]) / (nodes[1] - nodes[0])
+    if fraction < ON_NODE:
+        return [(nodes[0], 1.0)]
+    if fraction > 1.0 - ON_NODE:
+        return [(nodes[1], 1.0)]
+    return [(nodes[0], 1.0 - fraction), (nodes[1], fraction)]
 
 
 def _node(index: int, step: float, origin: float) -> float:
@@ -48,17 +57,22 @@ def _node(index: int, step: float, origin: float) -> float:
     return round(origin + index * step, 12)
 
 
-def station_corners(unit: int, inputs: Iterable[float], steps: Iterable[float], origins):
+def station_corners(
+    unit: int, inputs: Iterable[float], steps: Iterable[float], origins, bounds=None
+):
     """The node keys (unit, ln m, slope along, depth) of a station's cell and their
     weights (summing to one). Each input's grid is ``origin + k step``: a case whose
     inputs sit on its origins (a uniform unit's low, best or high estimate on a flat
-    bed) is solved exactly there."""
+    bed) is solved exactly there. ``bounds`` per input, (low, high) or None, keep the
+    nodes inside a range (the plough's depths)."""
     corners: list[tuple[tuple, float]] = [((unit,), 1.0)]
-    for value, step, origin in zip(inputs, steps, origins, strict=True):
+    inputs, steps, origins = tuple(inputs), tuple(steps), tuple(origins)
+    bounds = bounds or (None,) * len(inputs)
+    for value, step, origin, limits in zip(inputs, steps, origins, bounds, strict=True):
         corners = [
             ((*key, node), weight * node_weight)
             for key, weight in corners
-            for node, node_weight in _axis_corners(value, step, origin)
+            for node, node_weight in _axis_corners(value, step, origin, limits)
             if weight * node_weight > 0.0
         ]
     return corners

@@ -75,12 +75,14 @@ def station_inputs(problem: RouteProblem, log_multiplier: np.ndarray, offset=Non
     seabed = problem.seabed
     offset = np.zeros(len(problem.ground.names)) if offset is None else offset
     unit = problem.ground.unit
+    depths = (problem.plough.minimum_depth, problem.plough.maximum_depth)
     return [
         station_corners(
             int(unit[i]),
             (log_multiplier[i], seabed.slope_along[i], depth[i]),
             problem.steps,
             (offset[unit[i]], 0.0, problem.target[i]),
+            (None, None, depths),
         )
         for i in range(problem.station_count)
     ]
