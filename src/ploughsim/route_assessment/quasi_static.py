@@ -22,22 +22,11 @@ import numpy as np
 
 from ploughsim.route_assessment.node_table import station_corners
 from ploughsim.route_assessment.problem import RouteProblem, slope_flags
-from ploughsim.route_assessment.station_solve import GOVERNING_LIMITS
+from ploughsim.route_assessment.station_solve import GOVERNING_LIMITS, NODE_CHANNELS
 
-#: Channels blended from the nodes (the rest are derived here).
-BLENDED = (
-    "speed",
-    "share_depth",
-    "tow_force",
-    "tow_force_vessel",
-    "horizontal_pull",
-    "utilisation",
-    "skid_normal_force_port",
-    "skid_normal_force_starboard",
-    "heel_normal_force",
-    "pitch",
-    "roll",
-)
+#: Node channels blended at a station (the node's flags are derived anew from them).
+NODE_FLAGS = ("governing_limit", "speed_limited", "depth_limited", "ride_out", "solved")
+BLENDED = tuple(name for name in NODE_CHANNELS if name not in NODE_FLAGS)
 FLAGS = (
     "insufficient_information",
     "speed_limited",
