@@ -102,7 +102,9 @@ def write_benchmark_deck(folder: Path) -> Path:
         heading += math.radians(turn)
         x, y, kp = x + length * math.cos(heading), y + length * math.sin(heading), kp + length
         rows.append((kp, x, y))
-    lines = ["kp,easting,northing"] + [f"{k:.3f},{600000 + e:.3f},{6000000 + n:.3f}" for k, e, n in rows]
+    lines = ["kp,easting,northing"] + [
+        f"{k:.3f},{600000 + e:.3f},{6000000 + n:.3f}" for k, e, n in rows
+    ]
     (folder / "route.csv").write_text("\n".join(lines) + "\n")
     (folder / "deck.toml").write_text(DECK)
     return folder / "deck.toml"

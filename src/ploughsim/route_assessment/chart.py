@@ -37,7 +37,9 @@ def _unit_panel(axis, dataset, kp, cpts):
         here = unit == index
         if not here.any():
             continue
-        axis.axvspan(kp[here][0], kp[here][-1], color=colours[index % len(colours)], alpha=0.2)
+        axis.axvspan(
+            kp[here][0] / 1e3, kp[here][-1] / 1e3, color=colours[index % len(colours)], alpha=0.2
+        )
         axis.text(
             kp[here].mean() / 1e3,
             1.02,
@@ -54,6 +56,7 @@ def _unit_panel(axis, dataset, kp, cpts):
         twin = axis.twinx()
         for cpt_kp, qc in cpts:
             twin.plot([cpt_kp / 1e3], [qc / 1e6], "v", color="tab:blue")
+        twin.set_yscale("log")  # sand and clay cones differ a hundredfold
         twin.set_ylabel("CPT mean qc [MPa]", color="tab:blue")
 
 

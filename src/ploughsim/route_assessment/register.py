@@ -11,6 +11,8 @@ station of the range meets the target.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import xarray as xr
 
@@ -55,7 +57,14 @@ def _flags(best: xr.Dataset, part: slice) -> str:
 
 
 def register_rows(dataset: xr.Dataset) -> list[dict]:
-    """One dict per register row (values in the units of :data:`COLUMNS`)."""
+    """One dict per register row (values in the units of :data:`COLUMNS`); NaN where no
+    station of the range has a steady state."""
+    with warnings.catch_warnings():  # an all-NaN range is a result (no steady state)
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return _register_rows(dataset)
+
+
+def _register_rows(dataset: xr.Dataset) -> list[dict]:
     best = dataset.sel(case="best")
     kp = dataset["kp"].values
     names = list(dataset.attrs["unit_names"])
