@@ -246,3 +246,17 @@ def _ags_at(path, easting: float, northing: float):
     text = head.format(loca=loca, scpg=scpg, scpt=scpt, fs_unit="kPa")
     path.write_bytes(text.replace("\n", "\r\n").encode())
     return path
+
+
+def test_table_on_dask_workers_equals_the_table_in_process(tmp_path):
+    units = unit_table(
+        "U", 0, 400, 'parameter = "undrained_shear_strength"\nlow = "4 kPa"\nhigh = "6 kPa"'
+    )
+    scenario = _uniform(tmp_path, units=units)
+    here = assess_route(scenario)
+    there = assess_route(scenario, workers=2, store=tmp_path / "nodes")
+    assert there.attrs["solved_nodes"] == here.attrs["solved_nodes"] == 3
+    for name in ("tow_force", "speed", "depth_of_lowering"):
+        # the same solves, cold on the workers, warm-started here: equal to Newton's 1e-8
+        np.testing.assert_allclose(there[name].values, here[name].values, rtol=1e-6)
+    assert len(list((tmp_path / "nodes" / "cases").glob("case-*.json"))) == 3  # resumable
