@@ -5,7 +5,7 @@ Usage::
     .venv/bin/python benchmarks/route_assessment.py [--realisations 200] [--skip-monte-carlo]
 
 The route is 10 km in three units (sand, soft clay, firm clay), with a 25 deg bend and a
-2 deg slope over 300 m, a bollard pull that slows the tow in the firm clay, two target
+10 m fall over about 1 km, a bollard pull that slows the tow in the firm clay, two target
 sections; stations every 10 m (1001 stations). Printed: wall time, stations, steady
 solves (table nodes), and for Monte Carlo the wall time on 1 and 2 local Dask workers
 and their ratio. Measured in one run, on whatever else the machine is doing.
@@ -31,7 +31,7 @@ water_depth = "60 m"
 kind = "step"
 position = "7000 m"
 height = "-10 m"
-width = "300 m"
+width = "1000 m"
 [towline]
 kind = "elastic"
 length = "250 m"
@@ -40,7 +40,7 @@ damping = 1.0e5
 [vessel]
 speed = "300 m/h"
 tow_point_height = "65 m"
-bollard_pull = "90 tf"
+bollard_pull = "75 tf"
 [control]
 target_depth = "1.5 m"
 [solver]

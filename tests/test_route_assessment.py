@@ -59,12 +59,12 @@ def test_bollard_limited_section_runs_at_the_bollard_limited_steady_speed(tmp_pa
     at_depth = scenario.with_changes({"control.target_depth": 1.5})
     limited = bollard_limited_start(at_depth, steady_state(at_depth))
     assert limited is not None, "the deck must be bollard limited for this test"
-    # two root finders on the same steady solve: the route's to 1e-4 of the set speed
+    # two root finders on the same steady solve: the route's to 1e-3 of the set speed
     # (ROOT_TOLERANCE), bollard_limited_start's to 1e-6
-    np.testing.assert_allclose(best["speed"].values, limited[1].speed, rtol=2e-4)
+    np.testing.assert_allclose(best["speed"].values, limited[1].speed, rtol=2e-3)
     assert best["flag_speed_limited"].values.all()
     assert set(best["governing_limit"].values) == {1}  # bollard_pull
-    np.testing.assert_allclose(best["horizontal_pull"].values, 65 * 9806.65, rtol=1e-3)
+    np.testing.assert_allclose(best["horizontal_pull"].values, 65 * 9806.65, rtol=2e-3)
 
 
 def test_achieved_dol_never_exceeds_the_target_or_the_maximum_depth(tmp_path):

@@ -39,15 +39,20 @@ def _node_arguments(problem, key) -> tuple:
 
 def solve_nodes_here(problem, keys) -> dict:
     """Solve each node key in this process."""
-    values, last = {}, None
-    for key in sorted(keys):  # neighbours in turn: each warm-starts the next
+    values, last, previous = {}, None, None
+    # same bed and depth in turn (unit, slope, depth, strength): each warm-starts the
+    # next; across slopes or depths a warm start was measured to cost more than a cold
+    # one (on a slope the heights at the layback move by metres)
+    for key in sorted(keys, key=lambda key: (key[0], key[2], key[3], key[1])):
+        same_bed = previous is not None and previous[2:] == key[2:]
         values[key], last = solve_node(
             problem.scenario,
             *_node_arguments(problem, key),
             problem.limits,
-            last,
+            last if same_bed else None,
             problem.plough.minimum_depth,
         )
+        previous = key
     return values
 
 

@@ -93,27 +93,31 @@ def _targets(deck, kp: np.ndarray) -> np.ndarray:
 LINKAGE_MARGIN = 0.15
 
 
-def _plough_limits(scenario, first_soil: dict, wanted: np.ndarray, step: float) -> PloughLimits:
+def _plough_limits(scenario, first_soil: dict, wanted: np.ndarray) -> PloughLimits:
     """The plough's depth range and its slope inputs.
 
-    The range is the linkage's (:func:`ploughsim.model.assembly.linkage_depth_range`,
-    below the share's height) unless the required depths, widened by one table step,
-    come within :data:`LINKAGE_MARGIN` of it; then it is the range the steady solve
-    finds (:func:`ploughsim.depth_range.solved_depth_range`, in the first unit's soil:
-    the linkage and the contacts set it far more than the soil).
+    Where the required depths come within :data:`LINKAGE_MARGIN` of the linkage's limits
+    (:func:`ploughsim.model.assembly.linkage_depth_range`, below the share's height), the
+    range is the one the steady solve finds
+    (:func:`ploughsim.depth_range.solved_depth_range`, in the first unit's soil: the
+    linkage and the contacts set it far more than the soil; it costs some 15 solves).
+    Otherwise it is the linkage's range drawn in by that margin, so that no table node
+    lies where the steady solve may fail: the shallowest depth a depth-limited station
+    is searched down to is then up to the margin shallower than the plough could go.
     """
     deck = scenario.deck
     model = build_plough_model(scenario)
     geometry = model.geometry
     shallowest, deepest = linkage_depth_range(build_mechanism_geometry(deck), deck.plough.skids)
     deepest = min(deepest, 0.999 * deck.plough.share.height)
-    near = (np.min(wanted) - step < shallowest + LINKAGE_MARGIN) or (
-        np.max(wanted) + step > deepest - LINKAGE_MARGIN
+    near = (np.min(wanted) < shallowest + LINKAGE_MARGIN) or (
+        np.max(wanted) > deepest - LINKAGE_MARGIN
     )
-    if near:
-        found = solved_depth_range(scenario.with_changes({"soil": first_soil}))
-        if found is not None:
-            shallowest, deepest = found
+    found = solved_depth_range(scenario.with_changes({"soil": first_soil})) if near else None
+    if found is not None:
+        shallowest, deepest = found
+    else:
+        shallowest, deepest = shallowest + LINKAGE_MARGIN, deepest - LINKAGE_MARGIN
     shoe = geometry.pivot + geometry.hinges[0] + geometry.shoe_centres[0]
     return PloughLimits(
         minimum_depth=float(shallowest),
@@ -169,7 +173,6 @@ def prepare_route(scenario) -> RouteProblem:
             scenario,
             ground.soils[0],
             target + seabed.height_above_reference,
-            keys.depth_resolution,
         ),
     )
 

@@ -38,9 +38,9 @@ from ploughsim.deck.loader import DeckError, Scenario
 from ploughsim.model.towing_limits import horizontal_pull
 from ploughsim.steady import SteadyStateError, steady_state
 
-#: Relative tolerance of the speed and depth roots [-]: 0.03 m/h at 300 m/h, 0.15 mm at
+#: Relative tolerance of the speed and depth roots [-]: 0.3 m/h at 300 m/h, 1.5 mm at
 #: 1.5 m, far inside what a survey or a soil estimate can tell apart.
-ROOT_TOLERANCE = 1e-4
+ROOT_TOLERANCE = 1e-3
 
 #: Governing limit codes, in the order of ``GOVERNING_LIMITS``.
 GOVERNING_LIMITS = ("none", "bollard_pull", "render_tension", "rated_tow_force")
@@ -188,10 +188,15 @@ def solve_node(
 
 
 def _decide(solve, depth: float, limits, shallowest: float) -> dict[str, float]:
+    """Steps 1-3 of the module's decision, with ``solve(depth, speed)`` the steady solve."""
+    solved: dict[tuple[float, float], tuple] = {}
 
     def utilisation(depth_: float, speed: float):
-        steady = solve(depth_, speed)
-        return float(limits.ratios(steady).max()), steady
+        # remembered: Brent's method asks again for the bracket ends it was given
+        if (depth_, speed) not in solved:
+            steady = solve(depth_, speed)
+            solved[depth_, speed] = (float(limits.ratios(steady).max()), steady)
+        return solved[depth_, speed]
 
     try:
         at_set, steady = utilisation(depth, limits.set_speed)
