@@ -102,9 +102,10 @@ def test_achieved_dol_never_exceeds_the_target_or_the_maximum_depth(tmp_path):
 
 def test_interpolation_between_nodes_matches_exact_solves(tmp_path):
     # A station half-way between nodes in slope (0.5 deg) and depth (1.625 m) against an
-    # exact steady decision there. Measured: 0.02 % on tow force for the 1 deg, 0.25 m
-    # grid (soft clay, F ~ D^2); 0.3 % allowed, which still catches a grid twice as
-    # coarse in depth or a wrong corner weight (a half-cell shift is about 4 %).
+    # exact steady decision there. Measured: 0.086 % on tow force for the 1 deg, 0.25 m
+    # grid in soft clay (F ~ D^2; 0.49 % in dense sand, F ~ D^3). 0.3 % allowed: the
+    # error grows with the square of the step, so a grid twice as coarse (0.34 %) or a
+    # wrong corner weight fails.
     scenario = _uniform(tmp_path)
     problem = prepare_route(scenario)
     soil = problem.ground.soils[0]
@@ -125,9 +126,10 @@ def test_fields_have_the_input_correlation_length_and_are_repeatable():
         [standard_markov_field(kp, scale, np.random.default_rng(seed)) for seed in range(400)]
     )
     # empirical correlation at each lag, over realisations and positions
-    lags = np.arange(1, 40)
+    lags = np.arange(1, 13)  # to 60 m, where rho (0.02) is still well above its noise
     rho = np.array([np.mean(fields[:, lag:] * fields[:, :-lag]) for lag in lags])
-    # the scale of fluctuation is twice the lag where rho falls to 1/e (rho = e^(-2 tau/theta))
+    # the scale of fluctuation is twice the lag where rho falls to 1/e (rho = e^(-2 tau/theta));
+    # measured over five seeds of 400 realisations: 30.0 to 31.3 m for 30 m; 20 % allowed
     tau = np.interp(1.0, -np.log(rho), lags * 5.0)
     assert 2.0 * tau == pytest.approx(scale, rel=0.2)
     assert np.std(fields) == pytest.approx(1.0, rel=0.05)
@@ -260,3 +262,19 @@ def test_table_on_dask_workers_equals_the_table_in_process(tmp_path):
         # the same solves, cold on the workers, warm-started here: equal to Newton's 1e-8
         np.testing.assert_allclose(there[name].values, here[name].values, rtol=1e-6)
     assert len(list((tmp_path / "nodes" / "cases").glob("case-*.json"))) == 3  # resumable
+
+
+def test_geojson_route_takes_its_kp_from_the_length_and_projects_points(tmp_path):
+    import json
+
+    from ploughsim.route_assessment.geometry import read_route, station_kps
+
+    line = {"type": "LineString", "coordinates": [[0, 0], [300, 400], [300, 1000]]}
+    document = {"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": line}]}
+    (tmp_path / "route.geojson").write_text(json.dumps(document))
+    route = read_route("route.geojson", tmp_path, start_kp=100.0)
+    np.testing.assert_allclose(route.kp, [100.0, 600.0, 1200.0])  # 3-4-5 triangle, then 600 m
+    kp, offset = route.project(310.0, 700.0)
+    assert kp == pytest.approx(900.0) and offset == pytest.approx(10.0)
+    stations = station_kps(route, 250.0)
+    assert stations[0] == 100.0 and stations[-1] == 1200.0 and np.all(np.diff(stations) <= 250.0)
