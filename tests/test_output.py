@@ -21,6 +21,7 @@ PLOT_NAMES = {
     "skid_arm_joint_forces",
     "cylinder_forces",
     "soil_forces",
+    "plan_view",
     "energy",
 }
 SUMMARY = {"max_tow_force": np.float64(6.1e5), "steps": np.int64(200), "note": "ok"}

@@ -26,6 +26,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import ScalarFormatter
 
 from ploughsim.output.axis_span import axis_span
+from ploughsim.output.plan_view import PLOUGH_COLOUR, ROUTE_COLOUR, VESSEL_COLOUR, plan_tracks
 from ploughsim.recording.variables import attribute
 
 PLOT_DPI = 120
@@ -380,6 +381,53 @@ def plot_energy(dataset: xr.Dataset) -> Figure:
     return _panel_figure(dataset, "Energy audit", panels, route=route)[0]
 
 
+def plot_plan_view(dataset: xr.Dataset) -> Figure:
+    """Plan view (equal axes) of the route, plough and vessel tracks, and their offsets.
+
+    The tracks and offsets are those of :func:`ploughsim.output.plan_view.plan_tracks`.
+
+    Parameters
+    ----------
+    dataset
+        Results Dataset (uses ``position``, ``vessel_position`` and the route of the
+        deck in ``attrs["deck"]``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    figure, (plan_axes, offset_axes) = _new_figure(dataset, "Plan view", rows=2)
+    plan_axes.set_title("Plan (to scale)")
+    offset_axes.set_title("Offset from the route (port positive, magnified across)")
+    tracks = plan_tracks(dataset)
+    if tracks is None:
+        for axes in (plan_axes, offset_axes):
+            _draw_panel(axes, [], "", "", "Plan view", "m")
+        return figure
+    lines = [("plough (share tip)", PLOUGH_COLOUR, tracks.plough, tracks.plough_offset,
+              tracks.plough_station)]  # fmt: skip
+    if tracks.vessel is not None:
+        lines.append(("vessel tow point", VESSEL_COLOUR, tracks.vessel, tracks.vessel_offset,
+                      tracks.vessel_station))  # fmt: skip
+    plan_axes.plot(*tracks.route.T, "--", color=ROUTE_COLOUR, label="route", linewidth=1.2)
+    offset_axes.axhline(0.0, linestyle="--", color=ROUTE_COLOUR, label="route", linewidth=1.2)
+    for label, colour, track, offset, station in lines:
+        plan_axes.plot(*track.T, color=colour, label=label, linewidth=1.2)
+        offset_axes.plot(station, offset, color=colour, label=label, linewidth=1.2)
+    # Equal axes by widening the data limits, so the panel keeps the figure's width.
+    plan_axes.set_aspect("equal", adjustable="datalim")
+    plan_axes.set_xlabel("x [m]")
+    plan_axes.set_ylabel("y, port positive [m]")
+    offset_axes.set_xlabel("station along the route [m]")
+    offset_axes.set_ylabel("offset [m]")
+    for axes in (plan_axes, offset_axes):
+        axes.grid(True, alpha=0.4)
+        axes.legend(loc="upper left", fontsize="small")
+    plain_ticks(plan_axes)
+    readable_axes(offset_axes, "m")
+    return figure
+
+
 # File stem -> figure function; save_all writes one PNG per entry, in this order.
 FIGURES: dict[str, Callable[[xr.Dataset], Figure]] = {
     "tow_force": plot_tow_force,
@@ -388,6 +436,7 @@ FIGURES: dict[str, Callable[[xr.Dataset], Figure]] = {
     "skid_arm_joint_forces": plot_skid_arm_joint_forces,
     "cylinder_forces": plot_cylinder_forces,
     "soil_forces": plot_soil_forces,
+    "plan_view": plot_plan_view,
     "energy": plot_energy,
 }
 

@@ -32,15 +32,17 @@ from ploughsim.build.geometry import build_mechanism_geometry
 from ploughsim.model.geometry import (
     Configuration,
     MechanismGeometry,
+    Pose,
     configuration,
     depth_cylinder_length,
 )
-from ploughsim.model.rotations import rotation_y
+from ploughsim.model.rotations import rotation_y, rotation_z
 from ploughsim.report.decimate import PLOT_SAMPLES, REPLAY_FRAMES, envelope_indices, uniform_indices
 from ploughsim.report.figures import TEMPLATE, rounded_list
 from ploughsim.report.loading import DeckRecord
-from ploughsim.report.solids import ARMS, BODY, FRAME, Solid, plough_solids
+from ploughsim.report.solids import ARMS, BODY, FRAME, VESSEL, Solid, plough_solids, vessel_solid
 from ploughsim.report.summary import target_depth
+from ploughsim.report.trench_section import section_height, section_offsets
 
 #: Seabed grid of one window: samples along and across the track. A long run pages
 #: through up to 200 windows, so the grid is what keeps the replay's share of an hour's
@@ -51,6 +53,8 @@ SURFACE_DIGITS = 5
 #: A window is this many plough lengths long (and at least WINDOW_MINIMUM metres).
 WINDOW_LENGTHS = 3.0
 WINDOW_MINIMUM = 10.0
+#: The view starts this many plough lengths behind the plough's rear, to show the trench.
+VIEW_BEHIND = 1.0
 #: Tow force colour scale, low to high (also used by the script).
 FORCE_COLOURS = ("#2e86c1", "#f4d03f", "#c0392b")
 #: Digits kept for positions and rotation entries (mm over km).
@@ -111,7 +115,9 @@ def _configurations(dataset: xr.Dataset, target, geometry, frames) -> list[Confi
     return [configuration(geometry, q) for q in coordinates]
 
 
-def _pose_of(config: Configuration, body: str):
+def _pose_of(config: Configuration, body: str, vessel: Pose | None = None):
+    if body == VESSEL:
+        return vessel
     if body == BODY:
         return config.body
     if body == FRAME:
@@ -119,8 +125,31 @@ def _pose_of(config: Configuration, body: str):
     return config.arms[ARMS.index(body)]
 
 
-def _world(solid: Solid, config: Configuration) -> np.ndarray:
-    return _pose_of(config, solid.body).point(solid.vertices)
+def _world(solid: Solid, config: Configuration, vessel: Pose | None = None) -> np.ndarray:
+    return _pose_of(config, solid.body, vessel).point(solid.vertices)
+
+
+def _vessel_poses(dataset: xr.Dataset, geometry, frames, configs) -> list[Pose] | None:
+    """The vessel's pose per frame: at its recorded tow point, along its track.
+
+    The heading is that of the recorded track (its time derivative); where the vessel
+    stands still (a winch, a vessel at its bollard pull) it is the towline's direction
+    from the bridle, which is where a tow point that does not move pulls from.
+    """
+    if "vessel_position" not in dataset:
+        return None
+    track = np.asarray(dataset["vessel_position"].transpose("time", "component").values, float)
+    if not np.all(np.isfinite(track[frames])):
+        return None
+    velocity = np.gradient(track[:, :2], axis=0) if track.shape[0] > 1 else np.zeros((1, 2))
+    poses = []
+    for frame, config in zip(frames, configs, strict=True):
+        direction = velocity[frame]
+        if not np.hypot(*direction) > 1e-9:
+            direction = (track[frame] - config.body.point(geometry.tow_point))[:2]
+        heading = float(np.arctan2(direction[1], direction[0]))
+        poses.append(Pose(track[frame].copy(), rotation_z(heading)))
+    return poses
 
 
 def _towlines(dataset: xr.Dataset, geometry, frames, configs) -> list[np.ndarray] | None:
@@ -159,41 +188,98 @@ def _seabed_height(dataset: xr.Dataset, deck):
         return lambda x, y: np.interp(x, along, profile) + 0.0 * np.asarray(y), "profile"
 
 
+def view_length(plough_length: float, lead: float) -> float:
+    """Length along x of the view that follows the plough [m].
+
+    :data:`WINDOW_LENGTHS` plough lengths (at least :data:`WINDOW_MINIMUM`) plus the
+    ``lead`` of the vessel: how far its front runs ahead of the plough's front.
+    """
+    return max(WINDOW_LENGTHS * plough_length, WINDOW_MINIMUM) + max(lead, 0.0)
+
+
 def _pages(
-    extents_x: np.ndarray, plough_length: float
+    extents_x: np.ndarray, plough_length: float, lead: float = 0.0
 ) -> tuple[list[tuple[float, float]], np.ndarray]:
-    """Windows along x and the window of each frame (module docstring)."""
-    rear, front = extents_x[:, 0], extents_x[:, 1]
-    margin = 0.15 * plough_length
-    length = max(WINDOW_LENGTHS * plough_length, WINDOW_MINIMUM)
-    start, end = float(rear.min()) - margin, float(front.max()) + margin
-    if end - start <= 2.0 * length:
+    """Windows of seabed along x and the window of each frame (module docstring).
+
+    A window holds the view of every frame of its page: the view starts a margin behind
+    the plough's rear and is :func:`view_length` long, so it reaches the vessel.
+    """
+    rear = extents_x[:, 0]
+    margin = VIEW_BEHIND * plough_length
+    base = max(WINDOW_LENGTHS * plough_length, WINDOW_MINIMUM)
+    view = view_length(plough_length, lead)
+    start, end = float(rear.min()) - margin, float(rear.max()) - margin + view
+    if float(rear.max() - rear.min()) <= base:
         return [(start, end)], np.zeros(rear.size, dtype=int)
-    step = 0.5 * length  # the plough (shorter than a step) always fits one whole window
-    page_of_frame = np.floor((rear - start) / step).astype(int)
+    step = 0.5 * base  # the plough (shorter than a step) always fits one whole window
+    page_of_frame = np.floor((rear - margin - start) / step).astype(int)
     page_of_frame = np.clip(page_of_frame, 0, None)
     used = np.unique(page_of_frame)
     renumber = {page: index for index, page in enumerate(used)}
-    windows = [(start + page * step, start + page * step + length) for page in used]
+    windows = [(start + page * step, start + (page + 1) * step + view) for page in used]
     return windows, np.array([renumber[page] for page in page_of_frame])
 
 
-def _page_payload(window, frames_in_page, world_points, height, plough_length) -> dict[str, Any]:
+@dataclass(frozen=True)
+class TrenchCut:
+    """What the seabed surface needs of the cut trench (:mod:`.trench_section`).
+
+    ``centre(x)`` is the share's path across (y at x) [m], ``depth(x)`` the recorded cut
+    depth at x (0 where nothing was cut) [m], ``floor_width`` the share's width [m].
+    """
+
+    centre: Any
+    depth: Any
+    floor_width: float
+    deepest: float
+
+
+def _trench_cut(dataset: xr.Dataset, deck, trench_x: np.ndarray, path: np.ndarray) -> TrenchCut:
+    """The cut of the run: the share's path (``path``: tip positions sorted by x) and the
+    recorded trench depth at the trench stations' x."""
+    depth = np.nan_to_num(np.asarray(dataset["trench_depth"].values, float), nan=0.0)
+    depth = np.maximum(depth, 0.0)
+    return TrenchCut(
+        centre=lambda x: np.interp(x, path[:, 0], path[:, 1]),
+        depth=lambda x: np.interp(x, trench_x, depth, left=0.0, right=0.0),
+        floor_width=float(deck.plough.share.width),
+        deepest=float(depth.max()) if depth.size else 0.0,
+    )
+
+
+def _page_payload(
+    window, frames_in_page, world_points, height, plough_length, view: float, cut: TrenchCut
+) -> dict[str, Any]:
+    """The seabed of one window: uncut heights and the cut on a grid along the track.
+
+    The grid's columns are stations along x, its rows offsets across the share's path
+    (:func:`~ploughsim.report.trench_section.section_offsets`), so that the trench and
+    its heaps are resolved wherever the path runs; the script adds ``cut`` to ``z`` in
+    the columns the share tip has passed.
+    """
     points = np.concatenate([world_points[i] for i in frames_in_page])
     margin = 0.3 * plough_length
     y_low, y_high = float(points[:, 1].min()) - margin, float(points[:, 1].max()) + margin
     x = np.linspace(window[0], window[1], SURFACE_SAMPLES[0])
-    y = np.linspace(y_low, y_high, SURFACE_SAMPLES[1])
-    grid_x, grid_y = np.meshgrid(x, y)
+    centre = np.asarray(cut.centre(x), float)
+    half_width = float(max(np.max(y_high - centre), np.max(centre - y_low)))
+    offsets = section_offsets(cut.floor_width, cut.deepest, half_width)
+    grid_x = np.broadcast_to(x, (offsets.size, x.size))
+    grid_y = centre[None, :] + offsets[:, None]
     z = height(grid_x.ravel(), grid_y.ravel()).reshape(grid_x.shape)
+    lowered = section_height(offsets[:, None], np.asarray(cut.depth(x), float)[None, :],
+                             cut.floor_width)  # fmt: skip
     z_low = min(float(z.min()), float(points[:, 2].min())) - 0.1 * plough_length
     z_high = float(points[:, 2].max()) + 0.2 * plough_length
-    spans = np.array([window[1] - window[0], y_high - y_low, z_high - z_low])
+    spans = np.array([view, y_high - y_low, z_high - z_low])  # x: the view that follows
     aspect = spans / spans[0] * 2.0  # true proportions, the long axis twice the unit cube
     return {
         "x": rounded_list(x, DIGITS),
-        "y": rounded_list(y, DIGITS),
+        "centre": rounded_list(centre, DIGITS),
+        "offsets": rounded_list(offsets, DIGITS),
         "z": [rounded_list(row, SURFACE_DIGITS) for row in z],
+        "cut": [rounded_list(np.round(row, 3), 3) for row in lowered],
         "ranges": {
             "x": [window[0], window[1]],
             "y": [y_low, y_high],
@@ -201,6 +287,19 @@ def _page_payload(window, frames_in_page, world_points, height, plough_length) -
         },
         "aspect": {"x": float(aspect[0]), "y": float(aspect[1]), "z": float(aspect[2])},
     }
+
+
+def surface_grid(page: dict[str, Any], tip_x: float) -> tuple[np.ndarray, ...]:
+    """(x, y, z) 2-D arrays of a page's seabed with the trench cut up to ``tip_x``.
+
+    The same sum as the script's (``z + cut`` behind the tip), for the first frame.
+    """
+    x = np.asarray(page["x"], float)
+    offsets = np.asarray(page["offsets"], float)
+    grid_x = np.broadcast_to(x, (offsets.size, x.size))
+    grid_y = np.asarray(page["centre"], float)[None, :] + offsets[:, None]
+    z = np.asarray(page["z"], float) + np.where(x < tip_x, np.asarray(page["cut"], float), 0.0)
+    return grid_x, grid_y, z
 
 
 def _pose_list(config: Configuration, body: str) -> list[float]:
@@ -218,6 +317,31 @@ def _line_trace(points: np.ndarray, name: str, colour: str, width: float) -> go.
         line={"color": colour, "width": width},
         hoverinfo="name",
     )
+
+
+@dataclass(frozen=True)
+class GaugeScale:
+    """Full scale of the tow-force gauge [N] and what it is."""
+
+    value: float
+    source: str
+
+
+def gauge_scale(dataset: xr.Dataset, deck, bollard_pull: float | None) -> GaugeScale:
+    """The gauge's full scale: the vessel's bollard pull, else the plough's rating.
+
+    The tow force is read against what limits it: the vessel's ``bollard_pull`` (it
+    cannot pull harder), else the plough's ``rated_tow_force`` (its structure is built
+    for no more). Without either, the run's own peak tow force, which always looks
+    nearly full, and the gauge says so.
+    """
+    if bollard_pull is not None and bollard_pull > 0.0:
+        return GaugeScale(float(bollard_pull), "bollard pull")
+    rated = getattr(deck.plough, "rated_tow_force", None)
+    if rated is not None and rated > 0.0:
+        return GaugeScale(float(rated), "rated tow force")
+    peak = float(np.nanmax(dataset["tow_force"].values)) if dataset["tow_force"].size else 0.0
+    return GaugeScale(max(peak, 1.0), "peak of the run")
 
 
 def force_colour(fraction: float) -> str:
@@ -246,26 +370,51 @@ def build_replay(
     first = world[0]
     plough_length = float(first[:, 0].max() - first[:, 0].min())
     extents = np.array([[points[:, 0].min(), points[:, 0].max()] for points in world])
-    windows, page_of_frame = _pages(extents, plough_length)
+    vessels = _vessel_poses(dataset, geometry, frames, configs)
+    lead = 0.0
+    if vessels is not None:
+        solids.append(vessel_solid(deck))
+        hull = [vessel.point(solids[-1].vertices) for vessel in vessels]
+        lead = max(
+            float(points[:, 0].max()) - extent[1]
+            for points, extent in zip(hull, extents, strict=True)
+        )
+        world = [np.concatenate([points, ship]) for points, ship in zip(world, hull, strict=True)]
+    windows, page_of_frame = _pages(extents, plough_length, lead)
     height, seabed_source = _seabed_height(dataset, deck)
+    margin = VIEW_BEHIND * plough_length
+    view = view_length(plough_length, lead) + margin
+    view_start = extents[:, 0] - margin
+    x_start = float(dataset["position"].values[0, 0])
+    trench_x = np.asarray(dataset["trench_distance"].values, float) + x_start
+    tip = np.asarray(dataset["position"].values, float)
+    order = np.argsort(tip[:, 0])
+    cut = _trench_cut(dataset, deck, trench_x, tip[order])
     pages = [
-        _page_payload(window, np.flatnonzero(page_of_frame == index), world, height, plough_length)
+        _page_payload(
+            window,
+            np.flatnonzero(page_of_frame == index),
+            world,
+            height,
+            plough_length,
+            view,
+            cut,
+        )  # fmt: skip
         for index, window in enumerate(windows)
     ]
 
     tow_kilonewtons = np.asarray(dataset["tow_force"].values, float)[frames] * 1e-3
-    top = max(float(np.nanmax(dataset["tow_force"].values)) * 1e-3, 1e-9)
-    if bollard_pull is not None:
-        top = max(top, bollard_pull * 1e-3)
-    top *= 1.1
+    scale = gauge_scale(dataset, deck, bollard_pull)
+    top = scale.value * 1e-3
 
     scene = go.Figure()
     page = pages[0]
+    surface_x, surface_y, surface_z = surface_grid(page, float(tip[frames[0], 0]))
     scene.add_trace(
         go.Surface(
-            x=page["x"],
-            y=page["y"],
-            z=page["z"],
+            x=surface_x,
+            y=surface_y,
+            z=surface_z,
             name="seabed",
             showscale=False,
             colorscale=[[0.0, "#8d6e4a"], [0.5, "#c8a86b"], [1.0, "#e8d8a8"]],
@@ -274,18 +423,14 @@ def build_replay(
             showlegend=True,
         )
     )
-    x_start = float(dataset["position"].values[0, 0])
-    trench_x = np.asarray(dataset["trench_distance"].values, float) + x_start
     trench_z = np.asarray(dataset["trench_floor_elevation"].values, float)
     keep = envelope_indices([trench_z], PLOT_SAMPLES)
-    tip = np.asarray(dataset["position"].values, float)
-    order = np.argsort(tip[:, 0])
     trench_y = np.interp(trench_x[keep], tip[order, 0], tip[order, 1])
     trench_points = np.column_stack([trench_x[keep], trench_y, trench_z[keep]])
     scene.add_trace(_line_trace(trench_points[:1], "trench floor (cut)", "#7d3c98", 5))
     parts = []
     for solid in solids:
-        vertices = _world(solid, configs[0])
+        vertices = _world(solid, configs[0], None if vessels is None else vessels[0])
         parts.append(
             {
                 "trace": len(scene.data),
@@ -352,14 +497,20 @@ def build_replay(
         legend={"orientation": "h", "y": 1.0, "x": 0.0},
         uirevision="replay",  # keep the user's camera when the script moves the plough
         scene={
-            "xaxis": {"title": {"text": "x [m]"}, "range": ranges["x"], "autorange": False},
+            "xaxis": {
+                "title": {"text": "x [m]"},
+                "range": [float(view_start[0]), float(view_start[0]) + view],
+                "autorange": False,
+            },
             "yaxis": {"title": {"text": "y [m]"}, "range": ranges["y"], "autorange": False},
             "zaxis": {"title": {"text": "z [m]"}, "range": ranges["z"], "autorange": False},
             "aspectmode": "manual",
             "aspectratio": page["aspect"],
             "camera": {
-                "eye": {"x": -0.4, "y": -1.9, "z": 0.8},  # from starboard aft: towed to the right
-                "center": {"x": 0, "y": 0, "z": -0.1},
+                # Low over the plough's starboard quarter, looking ahead along the towline
+                # to the vessel; the view moves with the plough, so the camera follows it.
+                "eye": {"x": -1.3, "y": -0.6, "z": 0.3},
+                "center": {"x": -0.5, "y": 0, "z": 0},
             },
         },
     )
@@ -368,7 +519,7 @@ def build_replay(
             mode="gauge+number",
             value=float(tow_kilonewtons[0]),
             number={"suffix": " kN", "valueformat": ".4g"},
-            title={"text": "tow force at the bridle"},
+            title={"text": f"tow force at the bridle<br><sub>full scale: {scale.source}</sub>"},
             gauge={
                 "axis": {"range": [0.0, top], "exponentformat": "power"},  # "1.5k kN" misreads
                 "bar": {"color": "#1f4e9c"},
@@ -386,14 +537,23 @@ def build_replay(
     )
     gauge.update_layout(template=TEMPLATE, height=260, margin={"l": 30, "r": 30, "t": 60, "b": 10})
     bodies = (BODY, FRAME, *ARMS)
+    poses = {body: [_pose_list(config, body) for config in configs] for body in bodies}
+    if vessels is not None:
+        poses[VESSEL] = [
+            rounded_list(np.concatenate([pose.position, pose.rotation.ravel()]), DIGITS)
+            for pose in vessels
+        ]
     payload = {
         "time": rounded_list(dataset["time"].values[frames], DIGITS),
         "distance": rounded_list(dataset["distance"].values[frames], DIGITS),
         "tow_force": rounded_list(tow_kilonewtons, 5),
         "force_top": top,
+        "force_scale": {"value": scale.value, "source": scale.source},
+        "view": {"start": rounded_list(view_start, DIGITS), "length": view},
+        "vessel": vessels is not None,
         "force_colours": list(FORCE_COLOURS),
         "parts": parts,
-        "poses": {body: [_pose_list(config, body) for config in configs] for body in bodies},
+        "poses": poses,
         "lines": lines,
         "trench": {
             "trace": 1,

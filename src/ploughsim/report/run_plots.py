@@ -30,6 +30,7 @@ from ploughsim.report.figures import (
     rounded_list,
 )
 from ploughsim.report.labels import axis_label, display_unit, variable_unit
+from ploughsim.report.plan_plot import plan_view_figure
 
 SIDE_COLOURS = {"port": PORT_COLOUR, "starboard": STARBOARD_COLOUR}
 PANEL_HEIGHT = 280
@@ -441,6 +442,19 @@ def run_plots(
                 trench,
                 None,
                 "Against distance along the trench from the start; elevations in the world frame.",
+            ),
+        )
+    plan = plan_view_figure(dataset)
+    if plan is not None:
+        plots.insert(
+            4 if trench is not None else 3,
+            HistoryPlot(
+                "plan-view",
+                "Plan view: plough, route and vessel",
+                plan,
+                None,
+                "The share tip's track against the route it should follow and the vessel's "
+                "tow point, to scale; below, each track's offset from the route.",
             ),
         )
     return plots

@@ -165,3 +165,32 @@ def plough_solids(deck, geometry: MechanismGeometry) -> list[Solid]:
         solids.append(Solid(f"skid arm, {name}", body, arm, BOX_FACES, "#566573"))
         solids.append(Solid(f"skid shoe, {name}", body, shoe_box, BOX_FACES, "#2c3e50"))
     return solids
+
+
+#: The vessel's body name in the replay: its frame has the origin at the tow point, x
+#: along the vessel's heading, z up.
+VESSEL = "vessel"
+#: Outline of the tow vessel drawn offshore (length, beam, depth from deck to keel) [m]:
+#: a ship of the 150-200 t bollard-pull class of pipeline ploughing is about 80-90 m
+#: long and 18-20 m wide (ASSUMED outline; the deck gives the tow point only).
+VESSEL_OUTLINE = (80.0, 18.0, 7.0)
+#: Outline of the onshore winch (no water: ``seabed.water_depth = 0``) [m]: a tracked
+#: winch unit (ASSUMED outline).
+WINCH_OUTLINE = (6.0, 2.5, 2.5)
+
+
+def vessel_solid(deck) -> Solid:
+    """The tow vessel (or the onshore winch) as a box, its stern at the tow point.
+
+    The box runs forward of the tow point by its length, is centred across it, and
+    reaches from the tow point's height down by its depth (the tow point is on the
+    afterdeck or the winch drum).
+    """
+    onshore = deck.seabed.water_depth == 0.0
+    length, beam, depth = WINCH_OUTLINE if onshore else VESSEL_OUTLINE
+    hull = box(
+        [0.5 * length, 0.0, -0.5 * depth],
+        ([0.5 * length, 0.0, 0.0], [0.0, 0.5 * beam, 0.0], [0.0, 0.0, 0.5 * depth]),
+    )
+    name = "winch (outline assumed)" if onshore else "tow vessel (outline assumed)"
+    return Solid(name, VESSEL, hull, BOX_FACES, "#34495e")

@@ -118,6 +118,28 @@
     return low;
   }
 
+  // A page's seabed: columns are stations x, rows offsets across the share's path
+  // (y = centre + offset); behind the tip the cut (trench and heaps) is added to z.
+  function seabedSurface(page, tipX, withGrid) {
+    var z = page.z.map(function (row, k) {
+      return row.map(function (height, j) {
+        return page.x[j] < tipX ? height + page.cut[k][j] : height;
+      });
+    });
+    var update = { z: [z] };
+    if (withGrid) {
+      update.x = [page.offsets.map(function () {
+        return page.x.slice();
+      })];
+      update.y = [page.offsets.map(function (offset) {
+        return page.centre.map(function (centre) {
+          return centre + offset;
+        });
+      })];
+    }
+    return update;
+  }
+
   function setUpReplay() {
     var replay = readJson("replay-data");
     if (!replay) {
@@ -173,20 +195,29 @@
         });
       });
       var page = replay.frame_page[frame];
+      var bounds = replay.pages[page];
+      // The seabed of the page, cut into the trench and its heaps behind the share tip.
+      var surface = seabedSurface(bounds, replay.tip_x[frame], page !== shownPage);
+      steps.push(function () {
+        return Plotly.restyle(scene, surface, [replay.surface_trace]);
+      });
       if (page !== shownPage) {
-        var bounds = replay.pages[page];
-        steps.push(function () {
-          return Plotly.restyle(scene, { x: [bounds.x], y: [bounds.y], z: [bounds.z] }, [replay.surface_trace]);
-        });
         steps.push(function () {
           return Plotly.relayout(scene, {
-            "scene.xaxis.range": bounds.ranges.x,
             "scene.yaxis.range": bounds.ranges.y,
             "scene.zaxis.range": bounds.ranges.z,
             "scene.aspectratio": bounds.aspect
           });
         });
         shownPage = page;
+      }
+      // The camera follows the plough: the view along x starts a margin behind it
+      // and is long enough to hold the vessel (the seabed of the page extends past it).
+      if (replay.view) {
+        var start = replay.view.start[frame];
+        steps.push(function () {
+          return Plotly.relayout(scene, { "scene.xaxis.range": [start, start + replay.view.length] });
+        });
       }
       steps.push(function () {
         return Plotly.restyle(gauge, { value: [replay.tow_force[frame]] });
