@@ -73,3 +73,41 @@ def test_example_runs_from_the_cli(example, tmp_path, capsys):
     assert summary["channels"]["tow_force"]["mean"] > 0
     assert (out / "timeseries.csv").stat().st_size > 0
     assert (out / "tow_force.png").exists()
+
+
+# The route-following deck at 40 ms steps (the deck's 10 ms gives 0.57 m and 0.017 m for
+# the two figures below, 40 ms 0.53 m and 0.025 m: the step changes them by under 10 %
+# and 1 cm) and 250 s, which takes the share from x = -8 m through the dog-leg (x = 60 to
+# 90 m) to x = 116 m in about 20 s of wall time.
+ROUTE_FOLLOWING_CHANGES = {"solver.time_step": 0.04, "solver.duration": 250.0}
+
+
+def test_route_following_follows_the_route_through_the_bend():
+    import numpy as np
+
+    import ploughsim
+
+    scenario = ploughsim.load_scenario(Path("examples/route_following.toml"))
+    results = ploughsim.simulate(scenario.with_changes(ROUTE_FOLLOWING_CHANGES))
+    assert results.completed, results.termination
+    data = results.data
+    x = data["position"].sel(component="x").values
+    error = np.abs(data["cross_track_error"].values)
+    # Independent estimate of the largest error through the bend, from the bicycle model
+    # of docs/terrain-control-studies.md: before the corner the frame holds
+    # delta_hold = 17.9 deg against the winch's 5.7 deg pull ((mu_across - mu_along) N
+    # sin(2 delta) L / 2 = T x_bridle sin(beta)); at the corner it swings to +25 deg at
+    # 6 deg/s, 7.2 s or 3.6 m in which the share runs on at the old heading, 7.6 deg off
+    # the new leg (0.47 m), then turns on R = L / tan(25 deg) = 16.3 m, overshooting
+    # R (1 - cos 7.6 deg) = 0.14 m: 0.61 m. Bound 0.7 m (the estimate plus 15 %); the
+    # preset's 15 deg (0.79 m) or the default 2 deg/s rate (0.97 m at 25 deg) exceed it.
+    bend = (x > 60.0) & (x < 100.0)
+    assert error[bend].max() < 0.7
+    # 20 m (2.6 plough lengths) past the bend the share is back on the route within the
+    # positioning noise (5 cm, 1 sigma): a loop that has not settled (0.18 m with 2 deg/s)
+    # or rings exceeds it.
+    after = x >= 110.0
+    assert after.sum() > 100 and x.max() > 115.0
+    assert error[after].max() < 0.05
+    # within its 25 deg limit, less the 0.13 deg the elastic cylinders let the frame overrun
+    assert np.abs(data["steering_angle"].values).max() <= 25.0 + 0.2

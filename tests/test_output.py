@@ -253,3 +253,29 @@ def test_loaded_results_can_be_rewritten_in_place(synthetic_results, tmp_path):
         writers.write_results(loaded, out_dir, SUMMARY, make_plots=False)
     with xr.open_dataset(out_dir / "results.nc") as reloaded:
         xr.testing.assert_identical(reloaded, synthetic_results)
+
+
+def test_the_plan_view_draws_route_plough_and_vessel_to_scale(synthetic_results):
+    # A dog-leg route; the vessel 30 m ahead of the plough, 1 m to port of its track.
+    dataset = synthetic_results.copy()
+    deck = json.loads(dataset.attrs["deck"])
+    deck["route"] = {"waypoints": [[0.0, 0.0], [12.0, 0.0], [32.0, 2.0], [200.0, 2.0]]}
+    dataset.attrs["deck"] = json.dumps(deck)
+    plough = dataset["position"].values
+    vessel = plough + np.array([30.0, 1.0, 0.0])
+    dataset["vessel_position"] = (("time", "component"), vessel, {"units": "m"})
+    figure = plots.plot_plan_view(dataset)
+    plan, offsets = figure.axes[:2]
+    lines = {line.get_label(): line for line in plan.get_lines()}
+    assert {"route", "plough (share tip)", "vessel tow point"} <= set(lines)
+    assert plan.get_aspect() == 1.0  # equal axes
+    np.testing.assert_allclose(lines["vessel tow point"].get_xdata(), vessel[:, 0])
+    route_x, route_y = lines["route"].get_xdata(), lines["route"].get_ydata()
+    assert {12.0, 32.0} <= set(route_x) and 2.0 in route_y  # through the deck's waypoints
+    # Offsets against the closed form: on the first leg (x < 12) the plough's offset is
+    # its y, the synthetic 0.2 sin(x / 4) (port positive).
+    offset_lines = {line.get_label(): line for line in offsets.get_lines()}
+    station = offset_lines["plough (share tip)"].get_xdata()
+    offset = offset_lines["plough (share tip)"].get_ydata()
+    first_leg = (station > 1.0) & (station < 11.0)
+    np.testing.assert_allclose(offset[first_leg], 0.2 * np.sin(station[first_leg] / 4.0), atol=1e-9)

@@ -522,3 +522,75 @@ def test_a_diverged_run_lists_the_divergence_with_its_time_and_distance(run_repo
     events = document[document.index('id="events"') : document.index('id="plots"')]
     assert "divergence" in events and "runaway motion" in events
     assert format_number(float(dataset["time"][-1])) in events
+
+
+def test_the_gauge_is_scaled_to_the_bollard_pull_else_the_rating(run_report):
+    # The gauge reads the tow force against what limits it, not against the run's own
+    # peak (which always looks nearly full): the vessel's bollard pull, else the plough's
+    # rated tow force; the run's peak only when the deck gives neither.
+    dataset, _ = run_report
+    peak = float(dataset["tow_force"].max())
+    for changes, expected, source in (
+        ({"vessel": {"bollard_pull": 3.0 * peak}}, 3.0 * peak, "bollard pull"),
+        ({"plough": {"rated_tow_force": 2.5 * peak}}, 2.5 * peak, "rated tow force"),
+        ({}, peak, "peak of the run"),
+    ):
+        changed = dataset.copy()
+        deck = json.loads(changed.attrs["deck"])
+        for section, values in changes.items():
+            deck[section].update(values)
+        changed.attrs["deck"] = json.dumps(deck)
+        record = deck_record(changed)
+        gauge = build_replay(changed, record, record.deck.vessel.bollard_pull).gauge.data[0]
+        assert gauge.gauge.axis.range[1] == pytest.approx(expected * 1e-3, rel=1e-12)
+        assert source in gauge.title.text
+
+
+def test_the_replay_holds_the_vessel_and_the_whole_towline_in_its_view(run_report):
+    dataset, _ = run_report
+    replay = build_replay(dataset, deck_record(dataset), None)
+    payload = replay.payload
+    assert payload["vessel"]
+    vessel = np.array(payload["poses"]["vessel"])
+    recorded = dataset["vessel_position"].values[uniform_indices(dataset["time"].size, 200)]
+    assert vessel[:, :3] == pytest.approx(recorded, abs=1e-4)  # at its recorded tow point
+    names = [trace.name for trace in replay.scene.data]
+    assert any(name.startswith("winch") for name in names)  # onshore: the winch
+    # Every frame's view (the camera follows the plough) holds the whole towline and the
+    # vessel's hull: the line is not cut where the view ends.
+    hull = next(part for part in payload["parts"] if part["body"] == "vessel")
+    local = np.array(hull["vertices"]).reshape(-1, 3)
+    towline = payload["lines"][-1]["points"]
+    for frame, start in enumerate(payload["view"]["start"]):
+        end = start + payload["view"]["length"]
+        pose = vessel[frame]
+        hull_x = pose[0] + local @ pose[3:6]
+        line_x = [point[0] for point in towline[frame]]
+        assert start <= min(line_x) and max(line_x) <= end
+        assert max(hull_x) <= end + 1e-9
+        assert towline[frame][-1] == pytest.approx(pose[:3].tolist(), abs=1e-4)
+
+
+def test_the_trench_section_heaps_the_soil_it_cuts():
+    # Closed form: the trapezoid cut d (b + d / tan(phi)) equals the two triangular heaps;
+    # sampled finely, the section's net area is zero and its cut part is the closed form.
+    from ploughsim.report.trench_section import REPOSE_ANGLE, section_area, section_height
+
+    width, depth = 0.4, 0.8
+    offsets = np.linspace(-6.0, 6.0, 120_001)
+    heights = section_height(offsets, depth, width)
+    cut = depth * (width + depth / np.tan(REPOSE_ANGLE))
+    assert section_area(offsets, np.minimum(heights, 0.0)) == pytest.approx(-cut, rel=1e-6)
+    assert section_area(offsets, heights) == pytest.approx(0.0, abs=1e-6 * cut)
+    assert heights.min() == pytest.approx(-depth)  # the floor at the cut depth
+    assert np.all(section_height(offsets, 0.0, width) == 0.0)  # no cut: the bed as it is
+
+
+def test_the_report_plan_view_draws_the_route_the_plough_and_the_vessel(run_report):
+    dataset, document = run_report
+    plan = figures(document)["plot-plan-view"]
+    names = {trace["name"] for trace in plan["data"]}
+    assert {"route", "plough (share tip)", "vessel tow point"} <= names
+    assert plan["layout"]["yaxis"]["scaleanchor"] == "x"  # equal axes
+    plough = next(t for t in plan["data"] if t["name"] == "plough (share tip)")
+    assert decoded(plough["x"])[-1] == pytest.approx(float(dataset["position"][-1, 0]), abs=1e-3)

@@ -230,3 +230,76 @@ def test_the_plots_switch_between_time_and_distance(opened):
     page.wait_for_selector("body[data-horizontal-axis=time]")
     assert page.evaluate(AXIS_TITLES).startswith("time")
     assert opened.errors == []
+
+
+# The replay's scene as drawn: the vessel's hull, the towline's points and the x range
+# of the view, at the frame shown.
+REPLAY_SCENE = """
+() => {
+  const plot = document.getElementById('replay-plot');
+  const hull = plot.data.find(trace => /^(tow vessel|winch)/.test(trace.name));
+  const line = plot.data.find(trace => trace.name.startsWith('towline'));
+  return {
+    hull: hull ? {x: Array.from(hull.x), y: Array.from(hull.y), z: Array.from(hull.z)} : null,
+    line: {x: Array.from(line.x), y: Array.from(line.y), z: Array.from(line.z)},
+    range: plot._fullLayout.scene.xaxis.range,
+  };
+}
+"""
+
+
+def test_the_replay_shows_the_vessel_and_the_towline_up_to_it(opened, report_url):
+    page = opened.page
+    last = page.get_attribute("#replay-slider", "max")
+    vessel = page.evaluate(
+        "() => JSON.parse(document.getElementById('replay-data').textContent).poses.vessel"
+    )
+    for frame in ("0", last):
+        page.locator("#replay-slider").fill(frame)
+        page.wait_for_selector(f'#replay-plot[data-frame="{frame}"]')
+        drawn = page.evaluate(REPLAY_SCENE)
+        assert drawn["hull"] is not None, "no vessel in the scene"
+        low, high = drawn["range"]
+        # the hull inside the view, its stern at the recorded tow point
+        assert low <= min(drawn["hull"]["x"]) and max(drawn["hull"]["x"]) <= high + 1e-6
+        tow_point = vessel[int(frame)][:3]
+        end = [drawn["line"][k][-1] for k in ("x", "y", "z")]
+        assert end == pytest.approx(tow_point, abs=1e-3)  # the towline reaches the vessel
+        assert low <= min(drawn["line"]["x"]) and max(drawn["line"]["x"]) <= high
+    assert opened.errors == []
+
+
+@pytest.fixture(scope="module")
+def rated_report_url(tmp_path_factory) -> tuple[str, float]:
+    import json
+
+    dataset = short_run()
+    deck = json.loads(dataset.attrs["deck"])
+    pull = 3.0 * float(dataset["tow_force"].max())
+    deck["vessel"]["bollard_pull"] = pull
+    dataset.attrs["deck"] = json.dumps(deck)
+    path = tmp_path_factory.mktemp("rated") / "report.html"
+    path.write_text(build_report(dataset), encoding="utf-8")
+    return path.as_uri(), pull
+
+
+def test_the_gauge_scale_is_the_bollard_pull(browser, rated_report_url):
+    url, pull = rated_report_url
+    report = OpenedReport(browser, url)
+    try:
+        scale = report.page.evaluate(
+            "() => document.getElementById('replay-gauge')._fullData[0].gauge.axis.range"
+        )
+        assert scale[0] == 0.0 and scale[1] == pytest.approx(pull * 1e-3, rel=1e-9)
+        # The drawn tick labels run up towards the bollard pull (in kN; plotly's ticks
+        # step by 1, 2 or 5 powers of ten, so the largest is above half the full scale),
+        # far past the run's own peak, a third of it.
+        ticks = report.page.evaluate(
+            """() => Array.from(document.querySelectorAll('#replay-gauge .xangularaxistick text'))
+                 .map(text => Number(text.textContent.replace(/\u2212/g, '-')))"""
+        )
+        assert ticks, "no gauge ticks drawn"
+        assert 0.5 * pull * 1e-3 < max(ticks) <= pull * 1e-3
+        assert report.errors == []
+    finally:
+        report.close()
