@@ -594,4 +594,13 @@ def describe(replay: Replay) -> str:
         else "the recorded seabed profile, level across (the deck's bathymetry file was not found)"
     )
     frames = len(replay.payload["time"])
-    return f"{frames} frames; {seabed}; {towline}; the cut trench floor up to the share tip."
+    vessel = (
+        "the vessel at its recorded tow point (outline assumed)"
+        if replay.payload["vessel"]
+        else "no vessel (the results record no vessel position)"
+    )
+    scale = replay.payload["force_scale"]["source"]
+    return (
+        f"{frames} frames; {seabed}, cut into the trench and its spoil heaps behind the share; "
+        f"{towline}; {vessel}; the view follows the plough; gauge full scale: {scale}."
+    )
