@@ -255,8 +255,8 @@ def _page_payload(
 
     The grid's columns are stations along x, its rows offsets across the share's path
     (:func:`~ploughsim.report.trench_section.section_offsets`), so that the trench and
-    its heaps are resolved wherever the path runs; the script adds ``cut`` to ``z`` in
-    the columns the share tip has passed.
+    its heaps are resolved wherever the path runs; the script adds ``cut_mm`` (in mm) to
+    ``z`` in the columns the share tip has passed.
     """
     points = np.concatenate([world_points[i] for i in frames_in_page])
     margin = 0.3 * plough_length
@@ -279,7 +279,9 @@ def _page_payload(
         "centre": rounded_list(centre, DIGITS),
         "offsets": rounded_list(offsets, DIGITS),
         "z": [rounded_list(row, SURFACE_DIGITS) for row in z],
-        "cut": [rounded_list(np.round(row, 3), 3) for row in lowered],
+        # whole millimetres: the cut is drawn, not measured, and an hour's report keeps
+        # 200 pages of it
+        "cut_mm": [[int(value) for value in np.round(row * 1e3)] for row in lowered],
         "ranges": {
             "x": [window[0], window[1]],
             "y": [y_low, y_high],
@@ -298,7 +300,8 @@ def surface_grid(page: dict[str, Any], tip_x: float) -> tuple[np.ndarray, ...]:
     offsets = np.asarray(page["offsets"], float)
     grid_x = np.broadcast_to(x, (offsets.size, x.size))
     grid_y = np.asarray(page["centre"], float)[None, :] + offsets[:, None]
-    z = np.asarray(page["z"], float) + np.where(x < tip_x, np.asarray(page["cut"], float), 0.0)
+    cut = 1e-3 * np.asarray(page["cut_mm"], float)
+    z = np.asarray(page["z"], float) + np.where(x < tip_x, cut, 0.0)
     return grid_x, grid_y, z
 
 

@@ -29,7 +29,7 @@ import numpy as np
 REPOSE_ANGLE = math.radians(35.0)
 #: Offsets across the trench band per side: the floor edge, then this many up to the toe
 #: of the deepest heap.
-BAND_SAMPLES = 8
+BAND_SAMPLES = 6
 
 
 def heap_half_base(depth, floor_width: float, repose: float = REPOSE_ANGLE):

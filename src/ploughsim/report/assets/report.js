@@ -123,7 +123,7 @@
   function seabedSurface(page, tipX, withGrid) {
     var z = page.z.map(function (row, k) {
       return row.map(function (height, j) {
-        return page.x[j] < tipX ? height + page.cut[k][j] : height;
+        return page.x[j] < tipX ? height + 1e-3 * page.cut_mm[k][j] : height;
       });
     });
     var update = { z: [z] };
