@@ -77,8 +77,9 @@ def test_example_runs_from_the_cli(example, tmp_path, capsys):
 
 # The route-following deck at 40 ms steps (the deck's 10 ms gives 0.57 m and 0.017 m for
 # the two figures below, 40 ms 0.53 m and 0.025 m: the step changes them by under 10 %
-# and 1 cm) and 250 s, which takes the share from x = -8 m through the dog-leg (x = 60 to
-# 90 m) to x = 116 m in about 20 s of wall time.
+# and 1 cm; sensor-noise seeds 1, 2, 3 and 7 give 0.533 to 0.557 m and 0.020 to 0.025 m)
+# and 250 s, which takes the share from x = -8 m through the dog-leg (x = 60 to 90 m) to
+# x = 116 m in about 20 s of wall time.
 ROUTE_FOLLOWING_CHANGES = {"solver.time_step": 0.04, "solver.duration": 250.0}
 
 
