@@ -10,12 +10,17 @@ recorded share tip position, attitude, steering angle and depth-cylinder lengths
 angle is found from its cylinder's length on the branch around the pose for the target
 depth.
 
-The scene shows a window of the seabed around the plough, long enough for several plough
-lengths: a short run fits one window, a long one pages through windows that overlap by
-half, so the plough is seen to move over the bed rather than the bed under the plough.
-The towline is the dynamic line's nodes when recorded (``towline_node_position``), else a
-straight line from the bridle to ``vessel_position`` when that is recorded, else it is not
-drawn; its colour and the gauge give the tow force.
+The view follows the plough: each frame's x range starts a plough length behind it and
+reaches past the vessel (:func:`view_length`), and the camera, fixed in the view, looks
+from low over the plough's starboard quarter along the towline. The seabed is paged in
+windows that hold the views of their frames (a long run pages through windows that
+overlap), sampled on a grid along the share's path and, behind the share tip, cut into
+the trench and its spoil heaps (:mod:`ploughsim.report.trench_section`). The vessel (or
+onshore winch) is a box at the recorded tow point (``vessel_position``), headed along its
+track. The towline is the dynamic line's nodes when recorded (``towline_node_position``),
+else a straight line from the bridle to ``vessel_position`` when that is recorded, else
+it is not drawn; its colour and the gauge give the tow force, the gauge against the
+bollard pull or the plough's rating (:func:`gauge_scale`).
 """
 
 from __future__ import annotations

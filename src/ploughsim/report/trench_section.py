@@ -13,10 +13,10 @@ share's path):
   :math:`h = c\tan\phi_r` with :math:`c\,h = A/2`, so :math:`c = \sqrt{A/(2\tan\phi_r)}`.
 
 The soil cut equals the soil heaped (:func:`section_area` of the whole section is zero),
-which the tests check. The shape is for display: a ploughed trench's walls slump towards
-the angle of repose and the mouldboards lay the spoil beside it (Cathie & Wintgens 2001
-describe the V-trench and the spoil berms of pipeline ploughs); the angle is
-:data:`REPOSE_ANGLE`, a typical value for sand, not the deck's soil.
+which the tests check. The shape is for display and ASSUMED: the walls of a ploughed
+trench in sand slump towards the angle of repose and the mouldboards lay the spoil on
+both sides; the angle is :data:`REPOSE_ANGLE`, a typical value for sand, not taken from
+the deck's soil, and the walls are not the share's own flanks.
 """
 
 from __future__ import annotations
