@@ -1,7 +1,8 @@
 """The layer order of the package, as data: who may import whom.
 
-Data flows deck -> build -> model -> engine -> co-simulation -> results -> applications
-(the output table, ``ploughsim.recording``, sits between engine and co-simulation).
+Data flows deck -> build -> model -> engine -> co-simulation -> output -> results ->
+simulation -> applications (the output table, ``ploughsim.recording``, sits between engine
+and co-simulation; ``ploughsim.simulation`` is the one function that wires a whole run).
 For imports that reads: a module may import its own group and any group of a lower layer;
 groups of one layer are independent of each other (the deck and the model never import
 one another). ``tests/test_layers.py`` checks every import in ``src/ploughsim`` against
@@ -48,7 +49,6 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
     # co-simulation: controllers, vessel, winch and line around the engine; run checks
     (
         (
-            "ploughsim.simulation",
             "ploughsim.cosimulation",
             "ploughsim.closed_loop",
             "ploughsim.vessel",
@@ -56,8 +56,12 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
             "ploughsim.depth_range",
         ),
     ),
-    (("ploughsim.results",),),
+    # writing results: the Dataset streamed to NetCDF while running, the files of a run
     (("ploughsim.output",),),
+    # the results of a run, read from and written through output/
+    (("ploughsim.results",),),
+    # one run end to end: run start, engine, co-simulation step, stream, results
+    (("ploughsim.simulation",),),
     (("ploughsim.studies", "ploughsim.calibration"),),
     (("ploughsim.report",),),
     (("ploughsim.cli", "ploughsim"),),
@@ -67,13 +71,6 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
 #: beside them, and nothing else has to change).
 ENGINE_LIBRARIES = ("exudyn", "moordyn")
 
-#: Imports against the order that are known and not yet removed, with the reason.
-KNOWN_EXCEPTIONS: dict[tuple[str, str], str] = {
-    # simulate opens the run's stream and returns its Results (the co-simulation step and
-    # record() are apart, in cosimulation/ and recording/, but the stream is still opened
-    # here); the results read and write themselves through output/
-    ("ploughsim.simulation", "ploughsim.output.stream"): "recorder streams rows",
-    ("ploughsim.simulation", "ploughsim.results"): "recorder returns Results",
-    ("ploughsim.results", "ploughsim.output.stream"): "results read back lazily",
-    ("ploughsim.results", "ploughsim.output.writers"): "results write themselves",
-}
+#: Imports against the order that are known and not yet removed, with the reason (none
+#: left: the test fails on any).
+KNOWN_EXCEPTIONS: dict[tuple[str, str], str] = {}

@@ -18,12 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ploughsim.build import build_plough_model
 from ploughsim.deck.loader import Scenario
 from ploughsim.model.assembly import PloughModel
-from ploughsim.model.slope_check import slope_warnings
-from ploughsim.model.towing_limits import towing_limit_warnings
-from ploughsim.steady import SteadyState, steady_state
+from ploughsim.steady import SteadyState
 from ploughsim.terrain import GriddedBathymetry
 from ploughsim.terrain.bathymetry import read_points, sounding_conflicts
 
@@ -73,29 +70,16 @@ def check_run_preconditions(scenario: Scenario) -> list[str]:
     SteadyStateError
         No steady towing state to start from.
     """
-    # imported here: simulation pulls in the engine, which check needs only at this point
-    from ploughsim.engine.coupled_towline import CoupledDynamicTowline
-    from ploughsim.simulation import _time_domain_model
-    from ploughsim.vessel import VesselTowPoint, bollard_limited_start
+    # imported here: the run start pulls in the engine, which check needs only here
+    from ploughsim.cosimulation.run_start import prepare_run_start
 
-    model = build_plough_model(scenario)
-    set_speed_steady = steady = steady_state(scenario, model)
-    run_scenario = scenario  # the scenario the model is built from
-    limited = bollard_limited_start(scenario, steady)
-    if limited is not None:
-        at_speed, steady = limited
-        model, run_scenario = build_plough_model(at_speed), at_speed
-    vessel = VesselTowPoint.from_scenario(
-        scenario, steady.vessel_position, initial_speed=model.speed
+    towline = scenario.deck.towline
+    start = prepare_run_start(
+        scenario, start_line=towline.kind != "dynamic" or towline.moordyn_output is None
     )
-    deck = scenario.deck
-    if deck.towline.kind != "dynamic" or deck.towline.moordyn_output is None:
-        line = _time_domain_model(run_scenario, model, steady, vessel).towline
-        if isinstance(line, CoupledDynamicTowline):
-            line.close()
-    warnings = slope_warnings(model, float(steady.coordinates[0]))
-    warnings += towing_limit_warnings(deck, set_speed_steady)
-    warnings += coverage_warnings(scenario, model, steady)
+    start.close()
+    warnings = start.warnings
+    warnings += coverage_warnings(scenario, start.model, start.steady)
     return warnings
 
 

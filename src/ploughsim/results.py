@@ -14,191 +14,18 @@ quantities as their text, for the report), the events and how the run ended.
 from __future__ import annotations
 
 import json
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from ploughsim.output.stream import open_results
+from ploughsim.output.writers import write_netcdf, write_results
 from ploughsim.recording import variables as output_table
-from ploughsim.references import references_text
-from ploughsim.version import __version__
+from ploughsim.recording.dataset import COMPONENTS, DIMENSION_SIZES, SIDES, VARIABLES
 
-SIDES = ["port", "starboard"]
-COMPONENTS = ["x", "y", "z"]
-
-#: name -> (units, long name, extra dims) of every time series, from the output table.
-VARIABLES: dict[str, tuple[str, str, tuple[str, ...]]] = {
-    variable.name: (variable.units, variable.long_name, variable.dimensions)
-    for variable in output_table.TIME_SERIES
-}
-
-
-#: Sizes of the fixed dimensions of the time-series variables.
-DIMENSION_SIZES = {"component": 3, "skid": 2, "steering_cylinder": 2}
-#: Channels whose sum is the mechanical energy of the energy audit.
-MECHANICAL_ENERGY = ("energy_potential", "energy_kinetic", "energy_elastic")
-#: Energy the plough loses, in the energy audit.
-DISSIPATION = (
-    "energy_soil_dissipation",
-    "energy_friction_dissipation",
-    "energy_damping_dissipation",
-)
-
-
-def mechanical_energy(row: dict) -> float:
-    """Potential plus kinetic plus elastic energy of one recorded row [J]."""
-    return sum(row[name] for name in MECHANICAL_ENERGY)
-
-
-def time_variables(rows: list[dict], reference_mechanical: float) -> dict[str, tuple]:
-    """The time-series variables of consecutive recorded rows, as (dims, values, attrs).
-
-    Parameters
-    ----------
-    rows
-        Recorded rows, in time order.
-    reference_mechanical
-        Mechanical energy of the run's first recorded row [J]: the energy balance error
-        of every row is taken against it, so chunks of one run share it.
-
-    Returns
-    -------
-    dict[str, tuple]
-        ``time`` and ``distance`` first, then every variable of `VARIABLES`, the energy
-        balance error and, when the rows carry them, the share force terms and the dynamic
-        towline's node positions.
-    """
-    count = len(rows)
-    variables = {
-        variable.name: (
-            ("time",),
-            np.array([row[variable.name] for row in rows], float),
-            variable.attributes,
-        )
-        for variable in output_table.COORDINATES
-    }
-    for variable in output_table.TIME_SERIES:
-        name, dims = variable.name, variable.dimensions
-        values = np.array([np.asarray(row[name], float) for row in rows]).reshape(
-            (count, *[DIMENSION_SIZES[d] for d in dims])
-        )
-        variables[name] = (("time", *dims), values, variable.attributes)
-    mechanical = np.array([mechanical_energy(row) for row in rows])
-    work = variables["energy_towline_work"][1] + variables["energy_actuator_work"][1]
-    dissipated = sum(variables[name][1] for name in DISSIPATION)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        error = np.where(
-            work > 0, (work - dissipated - (mechanical - reference_mechanical)) / work, 0.0
-        )
-    balance = output_table.ENERGY_BALANCE_ERROR
-    variables[balance.name] = (("time",), error, balance.attributes)
-    terms, nodes = output_table.OPTIONAL_SERIES
-    term_names = share_term_names(rows[0]) if rows else []
-    if term_names:  # the wedge model reports its terms; the calibrated lumps have none
-        variables[terms.name] = (
-            ("time", *terms.dimensions),
-            np.array([[row[terms.name][n] for n in term_names] for row in rows]),
-            terms.attributes,
-        )
-    if rows and rows[0][nodes.name] is not None:  # the dynamic line's shape
-        variables[nodes.name] = (
-            ("time", *nodes.dimensions),
-            np.array([row[nodes.name] for row in rows]),
-            nodes.attributes,
-        )
-    return variables
-
-
-def share_term_names(row: dict) -> list[str]:
-    """Names of the share force terms in a recorded row (none for the calibrated lumps)."""
-    return list(row["share_force_terms"])
-
-
-TIME_ATTRIBUTES = output_table.BY_NAME["time"].attributes
-DISTANCE_ATTRIBUTES = output_table.BY_NAME["distance"].attributes
-TRENCH_DISTANCE_ATTRIBUTES = output_table.TRENCH_DISTANCE.attributes
-
-
-def trench_variables(stations: np.ndarray, floor: np.ndarray, seabed: np.ndarray, start: float):
-    """The cut trench's variables at some of its stations, as (dims, values, attrs).
-
-    Parameters
-    ----------
-    stations, floor, seabed
-        World x, floor elevation and seabed elevation at the stations [m].
-    start
-        World x of the trench's first station [m].
-    """
-    return {
-        "trench_distance": (("trench_station",), stations - start, TRENCH_DISTANCE_ATTRIBUTES),
-        "trench_floor_elevation": (
-            ("trench_station",),
-            floor,
-            output_table.TRENCH_FLOOR_ELEVATION.attributes,
-        ),
-        "trench_depth": (
-            ("trench_station",),
-            seabed - floor,
-            output_table.TRENCH_DEPTH.attributes,
-        ),
-    }
-
-
-#: Variables of the Dataset that are coordinates, not data.
-COORDINATE_VARIABLES = ("time", "distance", "trench_distance")
-
-
-def label_coordinates(term_names: list[str]) -> dict[str, list[str]]:
-    """The labelled dimensions: sides, components and (wedge model) share terms."""
-    return {
-        "skid": SIDES,
-        "steering_cylinder": SIDES,
-        "component": COMPONENTS,
-        **({"share_term": term_names} if term_names else {}),
-    }
-
-
-def dataset_attributes(scenario, events, termination, settings) -> dict:
-    """The Dataset attributes: provenance, events and how the run ended."""
-    deck = scenario.deck
-    return {
-        "title": deck.title or "ploughsim run",
-        "ploughsim_version": __version__,
-        "engine": json.loads(settings.as_json())["engine"],
-        "engine_settings": settings.as_json(),
-        "deck": scenario.canonical_json,
-        "deck_sha256": scenario.sha256,
-        "deck_source": str(scenario.source or ""),
-        "deck_as_written": scenario.as_written,
-        "created": datetime.now(UTC).isoformat(timespec="seconds"),
-        "events": json.dumps(events),
-        "termination": termination,
-        # the laws this run used, not every law the code has
-        "references": references_text(deck.soil.model, deck.towline.kind),
-        "Conventions": "CF-1.8",
-    }
-
-
-def assemble_dataset(variables: dict[str, tuple], term_names: list[str], attrs: dict):
-    """The results Dataset from its variables (`time_variables`, `trench_variables`)."""
-    coords = {
-        name: variables[name] for name in COORDINATE_VARIABLES if name in variables
-    } | label_coordinates(term_names)
-    data_vars = {
-        name: value for name, value in variables.items() if name not in COORDINATE_VARIABLES
-    }
-    return xr.Dataset(data_vars, coords, attrs)
-
-
-def scenario_seabed_heights(scenario, x: np.ndarray) -> np.ndarray:
-    """Seabed elevation on the route centre line at the stations x [m]."""
-    from ploughsim.build.terrain import build_seabed
-
-    base_directory = None if scenario.source is None else scenario.source.parent
-    seabed = build_seabed(scenario.deck.seabed, base_directory)
-    return np.array([float(seabed.height(float(value), 0.0)) for value in x])
-
+#: The Dataset's labels, built in :mod:`ploughsim.recording.dataset`, offered here too.
+__all__ = ["COMPONENTS", "DIMENSION_SIZES", "SIDES", "VARIABLES", "Results"]
 
 #: Channels summarised (mean, minimum, maximum over the steady window).
 SUMMARY_CHANNELS = output_table.summarised(output_table.SUMMARY_RANGE)
@@ -295,8 +122,6 @@ class Results:
 
     def to_netcdf(self, path: str | Path) -> Path:
         """Write the Dataset alone to a NetCDF file readable by plain xarray."""
-        from ploughsim.output.writers import write_netcdf
-
         return write_netcdf(self.data, Path(path))
 
     def write(
@@ -312,9 +137,6 @@ class Results:
         A streamed run's file becomes the folder's results.nc (moved or copied, not
         written again), and `data` is read from there afterwards.
         """
-        from ploughsim.output.stream import open_results
-        from ploughsim.output.writers import write_results
-
         files = write_results(
             self.data,
             Path(directory),

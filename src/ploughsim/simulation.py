@@ -10,79 +10,26 @@ the controllers and moves vessel, winch and line on, and one row of the output t
 
 from __future__ import annotations
 
-import dataclasses
 import os
 
-import numpy as np
 from tqdm.auto import tqdm
 
-from ploughsim.build.plough_model import build_plough_model, record_interval
+from ploughsim.build.plough_model import record_interval
 from ploughsim.closed_loop import ClosedLoop
 from ploughsim.cosimulation.recorder import INTERRUPTED, Recorder
+from ploughsim.cosimulation.run_start import prepare_run_start
 from ploughsim.cosimulation.settings import CoSimulationSettings
 from ploughsim.cosimulation.step import CoSimulationStep
 from ploughsim.deck.loader import Scenario
-from ploughsim.engine.coupled_towline import CoupledDynamicTowline, run_seafloor
 from ploughsim.engine.exudyn_adapter import EngineSettings, ExudynPlough
 from ploughsim.interruption import StopRequest
-from ploughsim.model.assembly import PloughModel
-from ploughsim.model.slope_check import slope_warnings
-from ploughsim.model.towing_limits import towing_limit_warnings
-from ploughsim.model.towline import CatenaryTowline, tabulate_catenary_family
 from ploughsim.model.trench import TrenchProfile
 from ploughsim.model.winch import Winch
 from ploughsim.output.stream import RunStream
 from ploughsim.results import Results
-from ploughsim.steady import SteadyState, steady_state
-from ploughsim.vessel import VesselTowPoint, bollard_limited_start
 
 #: Names other modules and tests take from here.
 __all__ = ["INTERRUPTED", "Recorder", "record_interval", "simulate"]
-
-#: Vertical span margin of a heaving catenary's table beyond the tow point's heave: the
-#: bridle's own rise and fall with pitch and depth (a fraction of the rise, and at least) [m].
-HEAVE_TABLE_MARGIN = (0.01, 0.5)
-
-
-def _time_domain_model(
-    scenario: Scenario, model: PloughModel, steady: SteadyState, vessel: VesselTowPoint
-) -> PloughModel:
-    """The towline of the time domain: MoorDyn for a dynamic line, else a fast law.
-
-    A catenary is swapped for its pre-solved table (MoorPy is too slow per call): one
-    vertical span in still water, a family of levels over the heave when the tow point
-    heaves; a dynamic line is settled between the steady vessel and bridle positions.
-    """
-    deck = scenario.deck
-    if deck.towline.kind == "dynamic":
-        output = deck.towline.moordyn_output
-        if output is not None and scenario.source is not None:
-            output = scenario.source.parent / output
-        route = np.asarray(deck.vessel.route or [(0.0, 0.0)], float)
-        seafloor = run_seafloor(
-            model.seabed.height,
-            steady.loads.parts["bridle_position"],
-            steady.vessel_position,
-            2.0 * deck.vessel.speed * deck.solver.duration,  # surge and route slack
-            (float(route[:, 1].min()), float(route[:, 1].max())),
-        )
-        line = CoupledDynamicTowline.from_deck(
-            deck.towline, deck.seabed, deck.solver.time_step, output, seafloor
-        )
-        line.start(steady.vessel_position, steady.loads.parts["bridle_position"])
-        return dataclasses.replace(model, towline=line)
-    if not isinstance(model.towline, CatenaryTowline):
-        return model
-    bridle = steady.loads.parts["bridle_position"]
-    span = float(np.hypot(*(steady.vessel_position - bridle)[:2]))
-    rise = float(steady.vessel_position[2] - bridle[2])
-    spans = (0.8 * span, min(1.2 * span, model.towline.length * 1.01))
-    heave = vessel.vertical_motion_extent()
-    if heave == 0.0:
-        return dataclasses.replace(model, towline=model.towline.tabulate(rise, spans))
-    margin = heave + max(HEAVE_TABLE_MARGIN[0] * rise, HEAVE_TABLE_MARGIN[1])
-    family = tabulate_catenary_family(model.towline, (rise - margin, rise + margin), spans)
-    return dataclasses.replace(model, towline=family)
 
 
 def simulate(
@@ -114,29 +61,8 @@ def simulate(
     OSError
         If a chunk of results could not be written to ``stream_to`` (the run stops).
     """
-    deck = scenario.deck
-    model = build_plough_model(scenario)
-    steady = steady_state(scenario, model)
-    start_events, set_speed_steady = [], steady
-    run_scenario = scenario  # the scenario the model is built from
-    limited = bollard_limited_start(scenario, steady)
-    if limited is not None:  # the vessel cannot keep its speed: start where it settles
-        at_speed, steady = limited
-        model, run_scenario = build_plough_model(at_speed), at_speed
-        start_events.append(
-            {
-                "kind": "bollard_pull_limit",
-                "time": 0.0,
-                "distance": 0.0,
-                "message": f"the bollard pull holds {at_speed.deck.vessel.speed * 3600:.0f} m/h "
-                f"of the set {deck.vessel.speed * 3600:.0f} m/h: the run starts in steady "
-                f"towing at that speed",
-            }
-        )
-    vessel = VesselTowPoint.from_scenario(
-        scenario, steady.vessel_position, initial_speed=model.speed
-    )
-    run_model = _time_domain_model(run_scenario, model, steady, vessel)
+    start = prepare_run_start(scenario)
+    model, run_model, steady = start.model, start.run_model, start.steady
     settings = EngineSettings(
         model.solver.time_step,
         model.solver.duration,
@@ -156,9 +82,9 @@ def simulate(
         steady.vessel_position,
         trench.floor_height,
         settings,
-        vessel_motion=vessel.motion,
+        vessel_motion=start.vessel.motion,
     )
-    closed_loop = ClosedLoop(run_scenario, run_model, steady, engine)
+    closed_loop = ClosedLoop(start.run_scenario, run_model, steady, engine)
     steps = int(round(settings.duration / settings.time_step))
     bar = tqdm(total=steps, unit="step", desc="simulating", disable=not progress, leave=False)
     stream = RunStream(scenario, settings, trench, stream_to)
@@ -167,21 +93,13 @@ def simulate(
         engine,
         trench,
         closed_loop,
-        vessel,
-        Winch.from_deck(deck.towline),
+        start.vessel,
+        Winch.from_deck(scenario.deck.towline),
         CoSimulationSettings.from_model(run_model),
         stream.events,
     )
     recorder = Recorder(step, stream, bar, stop)
-    recorder.events.extend(start_events)
-    for message in slope_warnings(model, float(steady.coordinates[0])):
-        recorder.events.append(
-            {"kind": "slope_limit", "time": 0.0, "distance": 0.0, "message": message}
-        )
-    for message in towing_limit_warnings(deck, set_speed_steady):
-        recorder.events.append(
-            {"kind": "towing_limit", "time": 0.0, "distance": 0.0, "message": message}
-        )
+    recorder.events.extend(start.events)
     try:
         failure = engine.run(recorder)
         if recorder.output_error is not None:
@@ -194,6 +112,5 @@ def simulate(
         recorder.store_last_row()
     finally:
         bar.close()
-        if isinstance(run_model.towline, CoupledDynamicTowline):
-            run_model.towline.close()
+        start.close()
     return Results(stream.finish(recorder.termination), steady, stream.path)

@@ -24,8 +24,8 @@ import netCDF4
 import numpy as np
 import xarray as xr
 
-from ploughsim import results
 from ploughsim.output.writers import netcdf_safe_attributes
+from ploughsim.recording import dataset as results
 
 #: Rows held in memory before they are written out as one chunk (about 5 MB).
 CHUNK_ROWS = 1000

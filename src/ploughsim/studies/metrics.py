@@ -23,7 +23,7 @@ import numpy as np
 import xarray as xr
 
 from ploughsim.model.geometry import SIDES
-from ploughsim.results import VARIABLES
+from ploughsim.recording.dataset import VARIABLES
 
 #: Recorded quantities the studies take statistics of (names of the results Dataset).
 RECORDED = (

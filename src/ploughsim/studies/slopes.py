@@ -52,7 +52,7 @@ import xarray as xr
 from ploughsim.build import build_plough_model
 from ploughsim.control.steering import skid_to_share_distance
 from ploughsim.deck.loader import Scenario
-from ploughsim.results import SIDES
+from ploughsim.recording.dataset import SIDES
 from ploughsim.steady import steady_state
 from ploughsim.studies import plots
 from ploughsim.studies.case import base_scenario, completed_run
