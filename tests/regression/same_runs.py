@@ -21,7 +21,6 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-
 from tests.regression.histories import CASES, ROOT
 
 
