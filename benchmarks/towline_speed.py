@@ -3,7 +3,7 @@
 For 20, 40 and 80 segments of the 250 m, 76 mm wire of ``examples/flat_sand.toml``:
 
 * MoorDyn alone: the line built exactly as the coupled run builds it
-  (:meth:`CoupledDynamicTowline.from_deck`), settled between the steady-state vessel and
+  (:meth:`CoupledDynamicTowline.from_settings`), settled between the steady-state vessel and
   bridle points, then stepped at the deck's coupling step with both ends moving at the tow
   speed along +x (the bridle is not recorded by a coupled run, so the steady end points
   are translated instead of replaying the coupled run's end motions);
@@ -29,6 +29,7 @@ import numpy as np
 
 import ploughsim
 from ploughsim.build import build_plough_model
+from ploughsim.build.towline import build_dynamic_line
 from ploughsim.engine.coupled_towline import CoupledDynamicTowline
 
 SEGMENTS = (20, 40, 80)
@@ -55,7 +56,7 @@ def moordyn_alone(scenario, steady, speed: float) -> tuple[float, float, int]:
     vessel0 = np.asarray(steady.vessel_position, dtype=float)
     bridle0 = np.asarray(steady.loads.parts["bridle_position"], dtype=float)
     velocity = np.array([speed, 0.0, 0.0])
-    line = CoupledDynamicTowline.from_deck(deck.towline, deck.seabed, step)
+    line = CoupledDynamicTowline.from_settings(build_dynamic_line(deck, None), step)
     try:
         start = time.perf_counter()
         line.start(vessel0, bridle0)
@@ -107,9 +108,7 @@ def main(duration: float = 20.0) -> None:
     print(header)
     for segments in SEGMENTS:
         scenario = dynamic_scenario(segments, duration)
-        dtm = CoupledDynamicTowline.from_deck(
-            scenario.deck.towline, scenario.deck.seabed, scenario.deck.solver.time_step
-        ).line.internal_time_step
+        dtm = build_dynamic_line(scenario.deck, None).internal_step(scenario.deck.solver.time_step)
         init_wall, step_wall, _ = moordyn_alone(scenario, steady, speed)
         moordyn_wall = init_wall + step_wall
         coupled_wall, coupled_end = timed_simulate(scenario)

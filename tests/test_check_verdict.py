@@ -50,3 +50,27 @@ def test_check_and_run_refuse_an_unsolvable_depth_alike(tmp_path, capsys, onshor
     low, high = (float(v) for v in re.findall(r"(\d+\.\d+) m to (\d+\.\d+) m", checked)[0])
     assert (low, high) == pytest.approx(onshore_range, abs=0.006)
     assert not (tmp_path / "out").exists()  # nothing written
+
+
+@pytest.mark.parametrize(
+    ("key", "tables"),
+    [
+        (
+            "control.depth.target_schedule",
+            '[control.depth]\nmode = "closed_loop"\ntarget_schedule = [[5.0, 3.0]]\n',
+        ),
+        # 1 rad = 57 deg, beyond the prototype's 15 deg
+        ("control.steering.angle_schedule", "[control.steering]\nangle_schedule = [[5.0, 1.0]]\n"),
+    ],
+)
+def test_check_refuses_a_schedule_run_refuses(tmp_path, capsys, key, tables):
+    """Before, these were refused only when the controllers were set up, after the run's
+    steady start; ``check`` never got there and passed them."""
+    deck = tmp_path / "schedule.toml"
+    deck.write_text(EXAMPLE.read_text(encoding="utf-8") + "\n" + tables)
+    assert main(["check", str(deck)]) == 2
+    checked = capsys.readouterr().err
+    assert main(["run", str(deck), "--quiet"]) == 2
+    assert capsys.readouterr().err == checked
+    assert key in checked
+    assert not (tmp_path / "out").exists()  # nothing written

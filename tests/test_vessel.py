@@ -143,18 +143,20 @@ def test_cli_refuses_a_deck_whose_motion_file_is_missing(tmp_path, capsys) -> No
 
 
 def test_a_steady_tow_beyond_the_towing_limits_is_reported(capsys, tmp_path) -> None:
+    from ploughsim.build import build_plough_model
     from ploughsim.cli import main
     from ploughsim.model.towing_limits import towing_limit_warnings
 
     scenario = ploughsim.load_scenario(EXAMPLE)
     steady = ploughsim.steady_state(scenario)
-    assert towing_limit_warnings(scenario.deck, steady) == []
+    assert towing_limit_warnings(build_plough_model(scenario).towing_limits, steady) == []
     below = 0.9 * steady.tow_force
     limited = scenario.with_changes(
         {"vessel.bollard_pull": below, "towline.winch": {"render_tension": below},
          "plough.rated_tow_force": below}
     )  # fmt: skip
-    messages = towing_limit_warnings(limited.deck, ploughsim.steady_state(limited))
+    limits = build_plough_model(limited).towing_limits
+    messages = towing_limit_warnings(limits, ploughsim.steady_state(limited))
     assert [m.split(" ")[0] for m in messages] == [
         "vessel.bollard_pull", "towline.winch.render_tension", "the"
     ]  # fmt: skip

@@ -24,7 +24,6 @@ any other force doing work, so that change is booked as actuator work
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
@@ -34,7 +33,6 @@ from ploughsim.control import (
     PIDParameters,
     Route,
     Sensor,
-    SensorParameters,
     SteeringController,
     SteeringParameters,
     estimated_share_depth_from_cylinder_length,
@@ -43,24 +41,31 @@ from ploughsim.control import (
     skid_to_share_distance,
     steering_cylinder_lengths,
 )
-from ploughsim.deck.loader import DeckError
 from ploughsim.model.rotations import attitude_from_rotation
 
 
-def _sensor(section, seed: int) -> Sensor:
-    return Sensor(SensorParameters(section.noise, section.delay, section.bias, seed))
-
-
 class ClosedLoop:
-    """Depth and steering controllers of one run (see the module docstring)."""
+    """Depth and steering controllers of one run (see the module docstring).
 
-    def __init__(self, scenario, model, steady, engine):
-        deck = scenario.deck
+    Parameters
+    ----------
+    model
+        The run's :class:`ploughsim.model.assembly.PloughModel`; its ``depth_control``
+        and ``steering_control`` settings set the controllers up (the build layer has
+        already refused schedules they could not follow).
+    steady
+        The :class:`ploughsim.steady.SteadyState` the run starts from.
+    engine
+        The engine adapter whose state the controllers measure.
+    """
+
+    def __init__(self, model, steady, engine):
         self.engine = engine
         self.geometry = geometry = model.geometry
         self.time_step = model.solver.time_step
         self.speed = model.speed
-        self.route = Route(np.asarray(deck.route.waypoints, float))
+        steering = model.steering_control
+        self.route = Route(steering.route)
         self.actuator_work = 0.0
         self.signals = {
             "estimated_share_depth": float(steady.share_depth),
@@ -71,21 +76,20 @@ class ClosedLoop:
         }
         wheelbase = skid_to_share_distance(geometry)
 
-        depth = deck.control.depth
+        depth = model.depth_control
         self.depth_controller = None
         if depth.mode == "closed_loop":
-            skids = deck.plough.skids
-            lag = wheelbase / deck.vessel.speed  # share follows a new setting over L
+            lag = wheelbase / model.speed  # share follows a new setting over L
             integral = depth.integral_gain
             if integral is None:
                 integral = (1.0 + depth.proportional_gain) ** 2 / (4.0 * lag)
             parameters = DepthControllerParameters(
                 target_depth=model.control.target_depth,
-                minimum_length=skids.cylinder_minimum_length,
-                maximum_length=skids.cylinder_maximum_length,
+                minimum_length=model.skids.cylinder_minimum_length,
+                maximum_length=model.skids.cylinder_maximum_length,
                 maximum_rate=depth.maximum_rate,
                 pid=PIDParameters(depth.proportional_gain, integral, depth.derivative_gain),
-                maximum_force=math.inf if depth.maximum_force is None else depth.maximum_force,
+                maximum_force=depth.maximum_force,
             )
             steady_length = float(np.mean(steady.depth_cylinder_length))
             # the command exceeds the loaded length by thrust / stiffness
@@ -99,60 +103,34 @@ class ClosedLoop:
             def reference(target: float) -> float:
                 return reference_length(geometry, target - offset, pitch, compression=compression)
 
-            self.target_schedule = tuple(depth.target_schedule)
-            shallow, deep = model.reachable_depths()
-            for distance, target in self.target_schedule:
-                if not shallow <= target <= deep:
-                    raise DeckError(
-                        [
-                            (
-                                "control.depth.target_schedule",
-                                f"depth {target:g} m at {distance:g} m is outside the depths "
-                                f"the skids and cylinder stroke reach, {shallow:.3f} m to "
-                                f"{deep:.3f} m",
-                            )
-                        ]
-                    )
+            self.target_schedule = depth.target_schedule
             self._start_x = float(steady.coordinates[0])
             self.depth_controller = DepthController(parameters, reference)
             self.depth_controller.reset(length=float(steady.depth_cylinder_command))
-            self.pitch_sensor = _sensor(depth.pitch_sensor, depth.seed)
-            self.stroke_sensor = _sensor(depth.stroke_sensor, depth.seed + 1)
+            self.pitch_sensor = Sensor(depth.pitch_sensor)
+            self.stroke_sensor = Sensor(depth.stroke_sensor)
 
-        steering = deck.control.steering
-        self.angle_schedule = tuple(steering.angle_schedule) if steering.mode == "fixed" else ()
+        self.angle_schedule = steering.angle_schedule
         self.steering_rate = steering.maximum_rate
         self._steering_start_x = float(steady.coordinates[0])
-        maximum = deck.plough.steering.maximum_angle
-        for distance, scheduled in self.angle_schedule:
-            if abs(scheduled) > maximum:
-                raise DeckError(
-                    [
-                        (
-                            "control.steering.angle_schedule",
-                            f"angle {math.degrees(scheduled):g} deg at {distance:g} m exceeds "
-                            f"plough.steering.maximum_angle ({math.degrees(maximum):g} deg)",
-                        )
-                    ]
-                )
         self.steering_controller = None
         self.lateral_offset = steering.lateral_offset
         if steering.mode == "route":
             # V/L: the bicycle model's own rate; faster loops excite the yaw of a towed plough
-            frequency = steering.natural_frequency or deck.vessel.speed / wheelbase
+            frequency = steering.natural_frequency or model.speed / wheelbase
             parameters = SteeringParameters.for_response(
-                deck.vessel.speed,
+                model.speed,
                 wheelbase,
                 frequency,
-                deck.plough.steering.maximum_angle,
+                steering.maximum_angle,
                 damping_ratio=steering.damping_ratio,
                 rate_limit=steering.maximum_rate,
             )
             parameters = dataclasses.replace(parameters, integral_gain=steering.integral_gain)
             self.steering_controller = SteeringController(parameters)
             self.steering_controller.reset(angle=model.control.steering_angle)
-            self.position_sensor = _sensor(steering.position_sensor, steering.seed)
-            self.heading_sensor = _sensor(steering.heading_sensor, steering.seed + 1)
+            self.position_sensor = Sensor(steering.position_sensor)
+            self.heading_sensor = Sensor(steering.heading_sensor)
 
     def target_at(self, travelled: float) -> float:
         """Target share depth after travelling ``travelled`` [m] (the schedule's last step)."""

@@ -37,6 +37,7 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
             "ploughsim.share",
             "ploughsim.terrain",
             "ploughsim.control",
+            "ploughsim.vessel",
         ),
     ),
     # the only code that reads deck sections into model objects
@@ -51,7 +52,6 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
         (
             "ploughsim.cosimulation",
             "ploughsim.closed_loop",
-            "ploughsim.vessel",
             "ploughsim.preconditions",
             "ploughsim.depth_range",
         ),

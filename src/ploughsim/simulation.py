@@ -84,7 +84,7 @@ def simulate(
         settings,
         vessel_motion=start.vessel.motion,
     )
-    closed_loop = ClosedLoop(start.run_scenario, run_model, steady, engine)
+    closed_loop = ClosedLoop(run_model, steady, engine)
     steps = int(round(settings.duration / settings.time_step))
     bar = tqdm(total=steps, unit="step", desc="simulating", disable=not progress, leave=False)
     stream = RunStream(scenario, settings, trench, stream_to)
@@ -94,7 +94,7 @@ def simulate(
         trench,
         closed_loop,
         start.vessel,
-        Winch.from_deck(scenario.deck.towline),
+        Winch.from_settings(run_model.winch),
         CoSimulationSettings.from_model(run_model),
         stream.events,
     )

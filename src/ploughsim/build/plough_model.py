@@ -9,9 +9,21 @@ from __future__ import annotations
 
 import math
 
+from ploughsim.build.controls import (
+    build_depth_control,
+    build_steering_control,
+    check_target_schedule,
+)
 from ploughsim.build.geometry import build_mechanism_geometry
 from ploughsim.build.soil import soil_model_from_deck
 from ploughsim.build.terrain import build_seabed
+from ploughsim.build.towline import (
+    build_dynamic_line,
+    build_towing_limits,
+    build_towline,
+    build_winch,
+)
+from ploughsim.build.vessel import build_vessel_settings
 from ploughsim.deck.errors import DeckError
 from ploughsim.deck.loader import Scenario
 from ploughsim.deck.schema import Deck
@@ -24,10 +36,6 @@ from ploughsim.model.settings import (
     TowlineSettings,
 )
 from ploughsim.model.shoe_pivot import ShoePitchStops
-from ploughsim.model.towline import CatenaryTowline, ElasticTowline
-
-#: EA of the "rigid" towline: 1 MN stretches it by 1e-5 of its length.
-RIGID_TOWLINE_STRAIN_AT_ONE_MEGANEWTON = 1e-5
 
 
 def record_interval(deck: Deck) -> int:
@@ -73,22 +81,6 @@ def build_plough_model(scenario: Scenario) -> PloughModel:
         heel.friction_coefficient,
     )
     line = deck.towline
-    if line.kind == "rigid":
-        towline = ElasticTowline(
-            line.length, 1e6 / RIGID_TOWLINE_STRAIN_AT_ONE_MEGANEWTON, line.damping
-        )
-    elif line.kind == "elastic":
-        towline = ElasticTowline(line.length, line.axial_stiffness, line.damping)
-    else:
-        # the dynamic line's steady state (and its start) is the quasi-static catenary
-        weight = line.submerged_weight_per_length
-        if line.kind == "dynamic":
-            water = deck.seabed.water_density
-            area = math.pi * line.diameter**2 / 4.0
-            weight = (line.mass_per_length - water * area) * 9.80665
-        towline = CatenaryTowline(
-            line.length, weight, line.axial_stiffness, line.seabed_friction_coefficient
-        )
     model = PloughModel(
         geometry=geometry,
         seabed=seabed,
@@ -108,7 +100,7 @@ def build_plough_model(scenario: Scenario) -> PloughModel:
         steering_cylinder=Cylinder(
             deck.plough.steering.cylinder_stiffness, deck.plough.steering.cylinder_damping
         ),
-        towline=towline,
+        towline=build_towline(deck),
         speed=deck.vessel.speed,
         vessel_tow_point_height=deck.vessel.tow_point_height,
         control=ControlSettings(deck.control.target_depth, deck.control.steering_angle),
@@ -128,8 +120,15 @@ def build_plough_model(scenario: Scenario) -> PloughModel:
             deck.solver.newton_absolute_tolerance,
             record_interval(deck),
         ),
+        depth_control=build_depth_control(deck),
+        steering_control=build_steering_control(deck),
+        vessel=build_vessel_settings(deck, base_directory),
+        winch=build_winch(deck),
+        dynamic_line=build_dynamic_line(deck, base_directory),
+        towing_limits=build_towing_limits(deck),
     )
     check_reachable(model)
+    check_target_schedule(model.depth_control, model.reachable_depths())
     return model
 
 

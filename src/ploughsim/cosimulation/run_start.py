@@ -19,6 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ploughsim.build.plough_model import build_plough_model
+from ploughsim.build.vessel import start_vessel
+from ploughsim.cosimulation.bollard_limited_start import bollard_limited_start
 from ploughsim.deck.loader import Scenario
 from ploughsim.engine.coupled_towline import CoupledDynamicTowline, run_seafloor
 from ploughsim.model.assembly import PloughModel
@@ -26,7 +28,7 @@ from ploughsim.model.slope_check import slope_warnings
 from ploughsim.model.towing_limits import towing_limit_warnings
 from ploughsim.model.towline import CatenaryTowline, tabulate_catenary_family
 from ploughsim.steady import SteadyState, steady_state
-from ploughsim.vessel import VesselTowPoint, bollard_limited_start
+from ploughsim.vessel import VesselTowPoint
 
 #: Vertical span margin of a heaving catenary's table beyond the tow point's heave: the
 #: bridle's own rise and fall with pitch and depth (a fraction of the rise, and at least) [m].
@@ -78,8 +80,8 @@ def prepare_run_start(scenario: Scenario, start_line: bool = True) -> RunStart:
     SteadyStateError
         No steady towing state to start from.
     """
-    deck = scenario.deck
     model = build_plough_model(scenario)
+    set_speed_vessel, set_speed_model_limits = model.vessel, model.towing_limits
     set_speed_steady = steady = steady_state(scenario, model)
     run_scenario, events = scenario, []
     limited = bollard_limited_start(scenario, steady)
@@ -89,45 +91,41 @@ def prepare_run_start(scenario: Scenario, start_line: bool = True) -> RunStart:
         events.append(
             _start_event(
                 "bollard_pull_limit",
-                f"the bollard pull holds {run_scenario.deck.vessel.speed * 3600:.0f} m/h "
-                f"of the set {deck.vessel.speed * 3600:.0f} m/h: the run starts in steady "
+                f"the bollard pull holds {model.speed * 3600:.0f} m/h "
+                f"of the set {set_speed_vessel.speed * 3600:.0f} m/h: the run starts in steady "
                 f"towing at that speed",
             )
         )
-    vessel = VesselTowPoint.from_scenario(
-        scenario, steady.vessel_position, initial_speed=model.speed
-    )
+    # the vessel aims at the set speed even when the run starts slower
+    vessel = start_vessel(set_speed_vessel, steady.vessel_position, initial_speed=model.speed)
     run_model = model
     if start_line:
-        run_model = time_domain_model(run_scenario, model, steady, vessel)
+        run_model = time_domain_model(model, steady, vessel)
     for message in slope_warnings(model, float(steady.coordinates[0])):
         events.append(_start_event("slope_limit", message))
-    for message in towing_limit_warnings(deck, set_speed_steady):
+    for message in towing_limit_warnings(set_speed_model_limits, set_speed_steady):
         events.append(_start_event("towing_limit", message))
     return RunStart(model, run_model, run_scenario, steady, set_speed_steady, vessel, events)
 
 
 def time_domain_model(
-    scenario: Scenario, model: PloughModel, steady: SteadyState, vessel: VesselTowPoint
+    model: PloughModel, steady: SteadyState, vessel: VesselTowPoint
 ) -> PloughModel:
     """The model with the towline of the time domain: MoorDyn for a dynamic line, else a
     fast law (a catenary's table: one vertical span in still water, a family of levels
     over the heave when the tow point heaves)."""
-    deck = scenario.deck
-    if deck.towline.kind == "dynamic":
-        output = deck.towline.moordyn_output
-        if output is not None and scenario.source is not None:
-            output = scenario.source.parent / output
-        route = np.asarray(deck.vessel.route or [(0.0, 0.0)], float)
+    if model.dynamic_line is not None:
+        route = model.vessel.route
+        route = np.zeros((1, 2)) if route is None else route
         seafloor = run_seafloor(
             model.seabed.height,
             steady.loads.parts["bridle_position"],
             steady.vessel_position,
-            2.0 * deck.vessel.speed * deck.solver.duration,  # surge and route slack
+            2.0 * model.speed * model.solver.duration,  # surge and route slack
             (float(route[:, 1].min()), float(route[:, 1].max())),
         )
-        line = CoupledDynamicTowline.from_deck(
-            deck.towline, deck.seabed, deck.solver.time_step, output, seafloor
+        line = CoupledDynamicTowline.from_settings(
+            model.dynamic_line, model.solver.time_step, seafloor
         )
         line.start(steady.vessel_position, steady.loads.parts["bridle_position"])
         return dataclasses.replace(model, towline=line)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ploughsim.engine.moordyn_line import DynamicTowline
-from ploughsim.model.dynamic_towline import SeafloorGrid, default_internal_step
+from ploughsim.model.dynamic_towline import DynamicLineSettings, SeafloorGrid
 
 #: Margin of the line's seafloor grid around the ground it can cover [m].
 SEAFLOOR_MARGIN = 20.0
@@ -60,39 +60,32 @@ class CoupledDynamicTowline:
         self.force = np.zeros(3)
 
     @classmethod
-    def from_deck(
-        cls, towline, seabed, time_step: float, output_directory=None, seafloor=None
+    def from_settings(
+        cls, settings: DynamicLineSettings, time_step: float, seafloor=None
     ) -> CoupledDynamicTowline:
-        """The deck's dynamic line (``towline.kind = "dynamic"``) in the deck's water.
+        """The dynamic line of ``settings``, exchanging forces every ``time_step`` [s].
 
-        With a winch, MoorDyn's internal step is chosen for the shortest length the winch
-        can haul in to, so that the segments' Courant limit holds over the whole run.
-        ``output_directory`` [path] asks for MoorDyn's own files and messages
-        (``towline.moordyn_output``); ``seafloor`` (:func:`run_seafloor`) gives the line an
-        uneven bed.
+        MoorDyn's internal step is chosen for the shortest length a winch can haul the
+        line in to (:meth:`DynamicLineSettings.internal_step`); ``settings.moordyn_output``
+        asks for MoorDyn's own files and messages; ``seafloor`` (:func:`run_seafloor`)
+        gives the line an uneven bed.
         """
-        shortest = towline.length
-        if towline.winch is not None:
-            shortest = towline.winch.length_limits(towline.length)[0]
-        internal_step = default_internal_step(
-            shortest / towline.segments, towline.axial_stiffness, towline.mass_per_length, time_step
-        )
         return cls(
             DynamicTowline(
-                unstretched_length=towline.length,
-                diameter=towline.diameter,
-                mass_per_length=towline.mass_per_length,
-                axial_stiffness=towline.axial_stiffness,
-                normal_drag_coefficient=towline.normal_drag_coefficient,
-                tangential_drag_coefficient=towline.tangential_drag_coefficient,
-                normal_added_mass_coefficient=towline.normal_added_mass_coefficient,
-                segments=towline.segments,
-                water_depth=seabed.water_depth,
-                water_density=seabed.water_density,
-                seabed_friction_coefficient=towline.seabed_friction_coefficient,
+                unstretched_length=settings.unstretched_length,
+                diameter=settings.diameter,
+                mass_per_length=settings.mass_per_length,
+                axial_stiffness=settings.axial_stiffness,
+                normal_drag_coefficient=settings.normal_drag_coefficient,
+                tangential_drag_coefficient=settings.tangential_drag_coefficient,
+                normal_added_mass_coefficient=settings.normal_added_mass_coefficient,
+                segments=settings.segments,
+                water_depth=settings.water_depth,
+                water_density=settings.water_density,
+                seabed_friction_coefficient=settings.seabed_friction_coefficient,
                 coupling_time_step=time_step,
-                internal_time_step=internal_step,
-                output_directory=output_directory,
+                internal_time_step=settings.internal_step(time_step),
+                output_directory=settings.moordyn_output,
                 seafloor=seafloor,
             )
         )

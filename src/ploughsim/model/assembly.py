@@ -12,7 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from ploughsim.control.settings import DepthControlSettings, SteeringControlSettings
 from ploughsim.model.body_loads import HeelAndShare, ShoeContact
+from ploughsim.model.dynamic_towline import DynamicLineSettings
 from ploughsim.model.geometry import (
     MechanismGeometry,
     depth_cylinder_length,
@@ -27,7 +29,10 @@ from ploughsim.model.settings import (
     TowlineSettings,
 )
 from ploughsim.model.shoe_pivot import ShoePitchStops
+from ploughsim.model.towing_limits import TowingLimits
 from ploughsim.model.towline import Towline
+from ploughsim.model.winch import WinchSettings
+from ploughsim.vessel.settings import VesselSettings
 
 
 @dataclass(frozen=True)
@@ -70,6 +75,12 @@ class PloughModel:
     share_base_length: float  # tip to heel [m]
     towline_settings: TowlineSettings
     solver: SolverSettings
+    depth_control: DepthControlSettings
+    steering_control: SteeringControlSettings
+    vessel: VesselSettings  # at the deck's set speed (see ploughsim.cosimulation.run_start)
+    winch: WinchSettings | None  # None: the towline's length is fixed
+    dynamic_line: DynamicLineSettings | None  # MoorDyn's line of a dynamic towline, or None
+    towing_limits: TowingLimits
 
     # --- kinematic set-up: arm angle and cylinder lengths for a depth on a level bed ------
 

@@ -8,6 +8,8 @@ and is unit-tested alone. Frames as there: ploughsim's world frame, z up from th
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -95,3 +97,32 @@ def default_internal_step(
     wave_speed = math.sqrt(axial_stiffness / mass_per_length)
     limit = courant * segment_length / wave_speed
     return coupling_time_step / max(1, math.ceil(coupling_time_step / limit - 1e-9))
+
+
+@dataclass(frozen=True)
+class DynamicLineSettings:
+    """The deck's dynamic towline (``towline.kind = "dynamic"``) in the deck's water."""
+
+    unstretched_length: float  # [m]
+    shortest_length: float  # the shortest a winch can haul it in to [m]
+    diameter: float  # [m]
+    mass_per_length: float  # [kg/m]
+    axial_stiffness: float  # EA [N]
+    normal_drag_coefficient: float  # [-]
+    tangential_drag_coefficient: float  # [-]
+    normal_added_mass_coefficient: float  # [-]
+    segments: int
+    water_depth: float  # [m]
+    water_density: float  # [kg/m^3]
+    seabed_friction_coefficient: float  # [-]
+    moordyn_output: Path | None  # folder for MoorDyn's own files, or None
+
+    def internal_step(self, coupling_time_step: float) -> float:
+        """MoorDyn's internal step [s] for the shortest segment the run can have, so the
+        segments' Courant limit holds over the whole run (:func:`default_internal_step`)."""
+        return default_internal_step(
+            self.shortest_length / self.segments,
+            self.axial_stiffness,
+            self.mass_per_length,
+            coupling_time_step,
+        )

@@ -24,7 +24,22 @@ tension at the vessel end.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+
+
+@dataclass(frozen=True)
+class WinchSettings:
+    """The deck's ``towline.winch``, compiled (arguments of :class:`Winch`)."""
+
+    length: float  # unstretched towline length at the start [m]
+    schedule: tuple[tuple[float, float], ...]  # (time [s], payout rate [m/s])
+    render_tension: float | None  # [N]
+    render_speed: float  # [m/s]
+    render_band: float  # [-]
+    minimum_length: float  # [m]
+    maximum_length: float  # [m]
 
 
 class Winch:
@@ -68,18 +83,18 @@ class Winch:
         self.rendering = False
 
     @classmethod
-    def from_deck(cls, towline) -> Winch | None:
-        """The deck's ``towline.winch``, or None."""
-        winch = towline.winch
-        if winch is None:
+    def from_settings(cls, settings: WinchSettings | None) -> Winch | None:
+        """A winch at the start of a run, or None for ``settings`` None (no winch)."""
+        if settings is None:
             return None
         return cls(
-            towline.length,
-            winch.payout_schedule,
-            winch.render_tension,
-            winch.render_speed,
-            winch.render_band,
-            *winch.length_limits(towline.length),
+            settings.length,
+            settings.schedule,
+            settings.render_tension,
+            settings.render_speed,
+            settings.render_band,
+            settings.minimum_length,
+            settings.maximum_length,
         )
 
     def scheduled_rate(self, time: float) -> float:

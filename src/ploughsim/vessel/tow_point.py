@@ -16,18 +16,20 @@ held over a step and updated between steps from the towline's pull on the vessel
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 
 from ploughsim.control import Route, VesselTrack
-from ploughsim.deck.loader import DeckError
 from ploughsim.vessel.bollard_pull import BollardPullDrive
 from ploughsim.vessel.heave import regular_heave
-from ploughsim.vessel.motion_series import MotionSeriesError, read_motion_series
+from ploughsim.vessel.settings import VesselSettings
 
 #: Largest sideways distance of the vessel's start from its route [m].
 VESSEL_START_TOLERANCE = 0.5
+
+
+class VesselStartError(ValueError):
+    """The vessel's track does not pass by where the steady state put its tow point."""
 
 
 class _StraightTrack:
@@ -64,7 +66,7 @@ class VesselTowPoint:
         Period of the regular heave [s] (to read its amplitude back).
     initial_speed
         Speed at the start [m/s]; default the set speed (a bollard-limited tow starts at
-        the speed it can hold, :func:`ploughsim.vessel.bollard_limited_start`).
+        the speed it can hold, :mod:`ploughsim.cosimulation.bollard_limited_start`).
     """
 
     def __init__(
@@ -139,62 +141,48 @@ class VesselTowPoint:
             self._speed = self.drive.next_speed(self._speed, self.pull, time_step)
 
     @classmethod
-    def from_scenario(
-        cls, scenario, vessel_start: np.ndarray, initial_speed: float | None = None
+    def from_settings(
+        cls, settings: VesselSettings, vessel_start: np.ndarray, initial_speed: float | None = None
     ) -> VesselTowPoint:
-        """The deck's vessel, starting where the steady state put its tow point, at
-        ``initial_speed`` [m/s] (default the deck's speed).
+        """The vessel of ``settings``, starting where the steady state put its tow point,
+        at ``initial_speed`` [m/s] (default the set speed).
 
         Raises
         ------
-        DeckError
-            ``vessel.route`` far from the start; ``vessel.motion_file`` unreadable or not
-            covering the run.
+        VesselStartError
+            The track (``vessel.route``) passes farther than
+            :data:`VESSEL_START_TOLERANCE` from the start.
         """
-        deck = scenario.deck
-        vessel = deck.vessel
         start = np.asarray(vessel_start, float)
-        if vessel.route is None:
+        if settings.route is None:
             track, station = _StraightTrack(start), 0.0
         else:
-            route = Route(np.asarray(vessel.route, float))
+            route = Route(settings.route)
             station, offset, _, _ = route.station_and_offset(float(start[0]), float(start[1]))
             if abs(offset) > VESSEL_START_TOLERANCE:
                 # a tow point put onto its route at t = 0 would jerk the towline
-                raise DeckError(
-                    [
-                        (
-                            "vessel.route",
-                            f"must pass within {VESSEL_START_TOLERANCE:g} m of the vessel's "
-                            f"start ({start[0]:.1f}, {start[1]:.1f}) m, straight ahead of the "
-                            f"plough at the towline's span; it passes {abs(offset):.2f} m away",
-                        )
-                    ]
+                raise VesselStartError(
+                    f"must pass within {VESSEL_START_TOLERANCE:g} m of the vessel's "
+                    f"start ({start[0]:.1f}, {start[1]:.1f}) m, straight ahead of the "
+                    f"plough at the towline's span; it passes {abs(offset):.2f} m away"
                 )
-            track = VesselTrack(route, vessel.speed, turn_radius=vessel.turn_radius)
-        series = None
-        if vessel.motion_file is not None:
-            path = Path(vessel.motion_file)
-            if not path.is_absolute() and scenario.source is not None:
-                path = scenario.source.parent / path
-            try:
-                series = read_motion_series(path)
-                series.check_covers(deck.solver.duration)
-            except MotionSeriesError as error:
-                raise DeckError([("vessel.motion_file", str(error))]) from None
+            track = VesselTrack(route, settings.speed, turn_radius=settings.turn_radius)
         drive = None
-        if vessel.bollard_pull is not None:
+        if settings.bollard_pull is not None:
             drive = BollardPullDrive(
-                vessel.speed, vessel.bollard_pull, vessel.mass, vessel.speed_response_time
+                settings.speed,
+                settings.bollard_pull,
+                settings.mass,
+                settings.speed_response_time,
             )
         return cls(
             track,
             station,
             float(start[2]),
-            vessel.speed,
+            settings.speed,
             drive,
-            regular_heave(vessel.heave_amplitude, vessel.heave_period),
-            series,
-            vessel.heave_period,
+            regular_heave(settings.heave_amplitude, settings.heave_period),
+            settings.motion_series,
+            settings.heave_period,
             initial_speed,
         )

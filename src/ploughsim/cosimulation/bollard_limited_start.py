@@ -14,6 +14,7 @@ from __future__ import annotations
 from scipy.optimize import brentq
 
 from ploughsim.model.towing_limits import horizontal_pull
+from ploughsim.steady import SteadyStateError, steady_state
 
 #: Slowest start searched, as a fraction of the set speed [-]: below it the plough is
 #: taken as stopped, and the run starts at the set speed and decelerates.
@@ -33,8 +34,6 @@ def bollard_limited_start(scenario, steady):
     steady
         Its steady state at the set speed.
     """
-    from ploughsim.steady import SteadyStateError, steady_state
-
     vessel = scenario.deck.vessel
     limit = vessel.bollard_pull
     if limit is None or horizontal_pull(steady) <= limit:
