@@ -406,98 +406,141 @@ def share_wedge_force(
         points = _face_points(floor_point, face_up, layered.slice_heights["adhesion"])
         loads.add("adhesion", adhesion[..., None] * soil_flow[:, None, :], points)
 
-    # Side crescents at the starboard (first strip) and port (last strip) edges.
     if side_crescents:
-        indices = np.array([0, strips.count - 1])
-        outward = np.array([-1.0, 1.0])
-        active = edges > 0.0
-        if np.any(active):
-            indices, outward, edge_depth = indices[active], outward[active], edges[active]
-            crescent = layered_strip_force(
-                slices, strips.rake_angle[indices], cut_speed, surcharge, depth=edge_depth
-            )
-            ratio = np.asarray(crescent.solutions.rupture_distance_ratio)
-            static_width = 0.5 * edge_depth[:, None] * (ratio - (ratio - 1.0) / 3.0)
-            inertia_width = 0.5 * INERTIA_WIDTH_EXTENSION * edge_depth
-            edge_floor = floor_point[indices].copy()
-            edge_floor[:, 1] = (
-                np.asarray(strips.lateral_position)[indices] + outward * 0.5 * width[indices]
-            )
-            edge_directions = _resultant_directions(
-                normal[indices], soil_flow[indices], crescent.interface_friction_angle
-            )
-            offset = (cut[indices] - edge_depth)[:, None]
-            for name, term_width in (
-                ("weight", static_width),
-                ("cohesion", static_width),
-                ("surcharge", static_width),
-                ("inertia", np.broadcast_to(inertia_width[:, None], ratio.shape)),
-            ):
-                magnitude = crescent.slice_terms[name] * term_width
-                points = _face_points(
-                    edge_floor, face_up[indices], crescent.slice_heights[name] + offset
-                )
-                target = "inertia" if name == "inertia" else "side_crescents"
-                loads.add(target, magnitude[..., None] * edge_directions, points)
-
-    # Mouldboard.
+        _add_side_crescents(loads, strips, slices, cut_speed, surcharge)
     if mouldboard is not None and mouldboard.trench_area > 0.0:
-        area_weights = layered.thickness * width[:, None]
-        cut_area = float(area_weights.sum())
-        if cut_area > 0.0:
-            unit_weight = float((area_weights * layered.unit_weight).sum() / cut_area)
-            friction = float(
-                (area_weights * np.tan(layered.interface_friction_angle)).sum() / cut_area
-            )
-        else:
-            unit_weight, friction = 0.0, 0.0
-        area = float(mouldboard.trench_area)
-        lift = max(float(mouldboard.lift_height), 0.0)
-        length = max(float(mouldboard.ribbon_length), 0.0)
-        if mouldboard_point is None:
-            top = _face_points(floor_point, face_up, cut[:, None])[:, 0, :]
-            face_weights = width * cut
-            total_weight = float(face_weights.sum())
-            x_top = float((face_weights * top[:, 0]).sum() / total_weight) if total_weight else 0.0
-            port_point = np.array([x_top, 0.0, depth + 0.5 * lift])
-        else:
-            port_point = np.asarray(mouldboard_point, dtype=float)
-        mirror = np.array([1.0, -1.0, 1.0])
-        points = np.array([port_point, port_point * mirror])
-        exit_port = np.asarray(mouldboard.exit_direction_port, dtype=float)
-        exit_port = exit_port / np.linalg.norm(exit_port)
-        incoming = np.array([-1.0, 0.0, 0.0])
-        mass_flow = unit_weight * area * cut_speed / gravity
-        half = 0.5 * mass_flow * cut_speed
-        loads.add(
-            "mouldboard_momentum",
-            np.array([half * (incoming - exit_port), half * (incoming - exit_port * mirror)]),
-            points,
-        )
-        lift_force = np.array([-0.5 * unit_weight * area * lift, 0.0, 0.0])
-        loads.add("mouldboard_lift", np.array([lift_force, lift_force]), points)
-        weight = unit_weight * area * length
-        slope_cosine = math.sqrt(1.0 - min(lift / length, 1.0) ** 2) if length > 0.0 else 1.0
-        weight_force = 0.5 * np.array([-friction * weight * slope_cosine, 0.0, -weight])
-        loads.add("mouldboard_weight", np.array([weight_force, weight_force]), points)
-
-    # Rate add-on at the centre of pressure of the static terms.
+        _add_mouldboard(loads, strips, layered, mouldboard, mouldboard_point, cut_speed, gravity)
     if dilatancy is not None:
-        # dilatant suction acts on the sand's share of the cut only (clay: undrained)
-        rate = _sand_fraction(slices_for_depth(depth), depth) * dilatancy_rate_force(
-            depth,
-            float(speed),
-            dilatancy.permeability,
-            water_depth,
-            dilatancy.rate_coefficient,
-            dilatancy.cavitation_coefficient,
-        )
-        if rate > 0.0:
-            static = loads.result()
-            x_cp, z_cp = static.group_centre_of_pressure(STATIC_TERMS)
-            loads.add("rate", np.array([-rate, 0.0, 0.0]), np.array([x_cp, 0.0, z_cp]))
-
+        _add_rate(loads, slices_for_depth, depth, float(speed), dilatancy, water_depth)
     return loads.result()
+
+
+def _add_side_crescents(
+    loads: _Loads,
+    strips: CuttingStrips,
+    slices: Sequence[SoilSlice],
+    cut_speed: float,
+    surcharge: float,
+) -> None:
+    """Godwin & Spoor side crescents at the starboard (first strip) and port (last strip)
+    edges of the cut (see :func:`share_wedge_force`)."""
+    cut = np.asarray(strips.cut_depth, dtype=float)
+    width = np.asarray(strips.width, dtype=float)
+    edges = np.asarray(strips.lateral_edges, dtype=float)
+    floor_point = np.asarray(strips.floor_point, dtype=float)
+    face_up = np.asarray(strips.face_up, dtype=float)
+    normal = np.asarray(strips.normal, dtype=float)
+    soil_flow = np.asarray(strips.soil_flow, dtype=float)
+    indices = np.array([0, strips.count - 1])
+    outward = np.array([-1.0, 1.0])
+    active = edges > 0.0
+    if np.any(active):
+        indices, outward, edge_depth = indices[active], outward[active], edges[active]
+        crescent = layered_strip_force(
+            slices, strips.rake_angle[indices], cut_speed, surcharge, depth=edge_depth
+        )
+        ratio = np.asarray(crescent.solutions.rupture_distance_ratio)
+        static_width = 0.5 * edge_depth[:, None] * (ratio - (ratio - 1.0) / 3.0)
+        inertia_width = 0.5 * INERTIA_WIDTH_EXTENSION * edge_depth
+        edge_floor = floor_point[indices].copy()
+        edge_floor[:, 1] = (
+            np.asarray(strips.lateral_position)[indices] + outward * 0.5 * width[indices]
+        )
+        edge_directions = _resultant_directions(
+            normal[indices], soil_flow[indices], crescent.interface_friction_angle
+        )
+        offset = (cut[indices] - edge_depth)[:, None]
+        for name, term_width in (
+            ("weight", static_width),
+            ("cohesion", static_width),
+            ("surcharge", static_width),
+            ("inertia", np.broadcast_to(inertia_width[:, None], ratio.shape)),
+        ):
+            magnitude = crescent.slice_terms[name] * term_width
+            points = _face_points(
+                edge_floor, face_up[indices], crescent.slice_heights[name] + offset
+            )
+            target = "inertia" if name == "inertia" else "side_crescents"
+            loads.add(target, magnitude[..., None] * edge_directions, points)
+
+
+def _add_mouldboard(
+    loads: _Loads,
+    strips: CuttingStrips,
+    layered,
+    mouldboard: MouldboardFlow,
+    mouldboard_point: np.ndarray | None,
+    cut_speed: float,
+    gravity: float,
+) -> None:
+    """Momentum, lift and weight of the cut soil on the mouldboards (see
+    :func:`share_wedge_force`); ``layered`` is the strips' layered force."""
+    depth = float(strips.depth)
+    cut = np.asarray(strips.cut_depth, dtype=float)
+    width = np.asarray(strips.width, dtype=float)
+    floor_point = np.asarray(strips.floor_point, dtype=float)
+    face_up = np.asarray(strips.face_up, dtype=float)
+    area_weights = layered.thickness * width[:, None]
+    cut_area = float(area_weights.sum())
+    if cut_area > 0.0:
+        unit_weight = float((area_weights * layered.unit_weight).sum() / cut_area)
+        friction = float((area_weights * np.tan(layered.interface_friction_angle)).sum() / cut_area)
+    else:
+        unit_weight, friction = 0.0, 0.0
+    area = float(mouldboard.trench_area)
+    lift = max(float(mouldboard.lift_height), 0.0)
+    length = max(float(mouldboard.ribbon_length), 0.0)
+    if mouldboard_point is None:
+        top = _face_points(floor_point, face_up, cut[:, None])[:, 0, :]
+        face_weights = width * cut
+        total_weight = float(face_weights.sum())
+        x_top = float((face_weights * top[:, 0]).sum() / total_weight) if total_weight else 0.0
+        port_point = np.array([x_top, 0.0, depth + 0.5 * lift])
+    else:
+        port_point = np.asarray(mouldboard_point, dtype=float)
+    mirror = np.array([1.0, -1.0, 1.0])
+    points = np.array([port_point, port_point * mirror])
+    exit_port = np.asarray(mouldboard.exit_direction_port, dtype=float)
+    exit_port = exit_port / np.linalg.norm(exit_port)
+    incoming = np.array([-1.0, 0.0, 0.0])
+    mass_flow = unit_weight * area * cut_speed / gravity
+    half = 0.5 * mass_flow * cut_speed
+    loads.add(
+        "mouldboard_momentum",
+        np.array([half * (incoming - exit_port), half * (incoming - exit_port * mirror)]),
+        points,
+    )
+    lift_force = np.array([-0.5 * unit_weight * area * lift, 0.0, 0.0])
+    loads.add("mouldboard_lift", np.array([lift_force, lift_force]), points)
+    weight = unit_weight * area * length
+    slope_cosine = math.sqrt(1.0 - min(lift / length, 1.0) ** 2) if length > 0.0 else 1.0
+    weight_force = 0.5 * np.array([-friction * weight * slope_cosine, 0.0, -weight])
+    loads.add("mouldboard_weight", np.array([weight_force, weight_force]), points)
+
+
+def _add_rate(
+    loads: _Loads,
+    slices_for_depth: Callable[[float], Sequence[SoilSlice]],
+    depth: float,
+    speed: float,
+    dilatancy: DilatancyParameters,
+    water_depth: float,
+) -> None:
+    """The dilatancy rate add-on at the centre of pressure of the static terms, scaled by
+    the sand fraction of the cut (see :func:`share_wedge_force`)."""
+    # dilatant suction acts on the sand's share of the cut only (clay: undrained)
+    rate = _sand_fraction(slices_for_depth(depth), depth) * dilatancy_rate_force(
+        depth,
+        float(speed),
+        dilatancy.permeability,
+        water_depth,
+        dilatancy.rate_coefficient,
+        dilatancy.cavitation_coefficient,
+    )
+    if rate > 0.0:
+        static = loads.result()
+        x_cp, z_cp = static.group_centre_of_pressure(STATIC_TERMS)
+        loads.add("rate", np.array([-rate, 0.0, 0.0]), np.array([x_cp, 0.0, z_cp]))
 
 
 @dataclass(frozen=True)
