@@ -635,23 +635,13 @@ def calibrate(
     def values_of(x: np.ndarray) -> dict[str, float]:
         return {**base, **dict(zip(names, map(float, x), strict=True))}
 
-    # A parameter with no effect at all on the prediction (a rate coefficient when every
-    # speed is below the clay reference speed, a cavitation cap behind a zero G_d) would
-    # make JᵀJ singular: drop it with a note rather than fail in the inverse.
+    # a parameter with no effect on the prediction would make JᵀJ singular: drop it
     x_start = np.clip([start[name] for name in names], lower, upper) if names else np.zeros(0)
-    reference = model(values_of(x_start), depth, speed)
-    for index, name in reversed(list(enumerate(names))):
-        trial = x_start.copy()
-        step = max(0.1 * abs(trial[index]), 1e-3)
-        trial[index] = trial[index] + step if trial[index] + step <= upper[index] else lower[index]
-        if np.array_equal(model(values_of(trial), depth, speed), reference):
-            notes.append(
-                f"{name} is not fitted: it has no effect on the predicted tow force for this "
-                "deck and log; it keeps its deck value"
-            )
-            del names[index]
-            x_start = np.delete(x_start, index)
-            lower, upper = np.delete(lower, index), np.delete(upper, index)
+
+    def prediction(x: np.ndarray) -> np.ndarray:
+        return model(values_of(x), depth, speed)
+
+    x_start, lower, upper = _drop_ineffective(names, x_start, lower, upper, prediction, notes)
     if not names:
         raise CalibrationError("nothing to fit: every parameter is fixed or has no effect")
 
@@ -690,7 +680,6 @@ def calibrate(
     residual_sum = float(residuals @ residuals)
     variance = residual_sum / degrees
 
-    warnings: list[str] = []
     covariance, condition, weakest = _covariance(jacobian, variance)
     standard_errors = np.sqrt(np.clip(np.diag(covariance), 0.0, None))
     standard_errors[~np.isfinite(np.diag(covariance))] = np.inf
@@ -698,21 +687,7 @@ def calibrate(
         correlation = covariance / np.outer(standard_errors, standard_errors)
     determined = np.isfinite(standard_errors) & (standard_errors > 0.0)
     correlation[determined, determined] = 1.0  # exactly, not 1 +/- rounding
-    if condition > CONDITION_WARNING_THRESHOLD:
-        poorly = [names[index] for index in weakest]
-        warnings.append(
-            f"JᵀJ is ill-conditioned (condition number {condition:.3g} > "
-            f"{CONDITION_WARNING_THRESHOLD:g} with unit-length columns): the log does not "
-            f"determine {', '.join(poorly)} independently; their standard errors are "
-            "unreliable - fix one of them or extend the log's range of depth and speed"
-        )
-    for index, name in enumerate(names):
-        if solution.active_mask[index] != 0:
-            bound = "lower" if solution.active_mask[index] < 0 else "upper"
-            warnings.append(
-                f"{name} is at its {bound} bound {estimate[index]:g}: its standard error and "
-                "confidence interval assume an interior optimum and are not valid"
-            )
+    warnings = _conditioning_and_bound_warnings(names, condition, weakest, solution, estimate)
     converged = solution.status > 0
     if not converged:
         warnings.append(f"the optimiser did not converge: {solution.message}")
@@ -758,6 +733,52 @@ def calibrate(
         log_source=log.source,
         created=datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
     )
+
+
+def _drop_ineffective(names, x_start, lower, upper, prediction, notes):
+    """Drop the parameters with no effect at all on the prediction, with a note each.
+
+    A rate coefficient when every speed is below the clay reference speed, or a
+    cavitation cap behind a zero G_d, would make JᵀJ singular; each parameter is stepped
+    by 10 % (at least 1e-3, or to its lower bound when the step would pass the upper) and
+    dropped when the prediction does not change at all. ``names`` and ``notes`` are
+    changed in place; returns the start and bounds of the parameters kept.
+    """
+    reference = prediction(x_start)
+    for index, name in reversed(list(enumerate(names))):
+        trial = x_start.copy()
+        step = max(0.1 * abs(trial[index]), 1e-3)
+        trial[index] = trial[index] + step if trial[index] + step <= upper[index] else lower[index]
+        if np.array_equal(prediction(trial), reference):
+            notes.append(
+                f"{name} is not fitted: it has no effect on the predicted tow force for this "
+                "deck and log; it keeps its deck value"
+            )
+            del names[index]
+            x_start = np.delete(x_start, index)
+            lower, upper = np.delete(lower, index), np.delete(upper, index)
+    return x_start, lower, upper
+
+
+def _conditioning_and_bound_warnings(names, condition, weakest, solution, estimate) -> list[str]:
+    """Warnings for an ill-conditioned JᵀJ and for estimates at a bound."""
+    warnings: list[str] = []
+    if condition > CONDITION_WARNING_THRESHOLD:
+        poorly = [names[index] for index in weakest]
+        warnings.append(
+            f"JᵀJ is ill-conditioned (condition number {condition:.3g} > "
+            f"{CONDITION_WARNING_THRESHOLD:g} with unit-length columns): the log does not "
+            f"determine {', '.join(poorly)} independently; their standard errors are "
+            "unreliable - fix one of them or extend the log's range of depth and speed"
+        )
+    for index, name in enumerate(names):
+        if solution.active_mask[index] != 0:
+            bound = "lower" if solution.active_mask[index] < 0 else "upper"
+            warnings.append(
+                f"{name} is at its {bound} bound {estimate[index]:g}: its standard error and "
+                "confidence interval assume an interior optimum and are not valid"
+            )
+    return warnings
 
 
 def _jacobian(
