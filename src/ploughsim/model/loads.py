@@ -104,15 +104,58 @@ def evaluate_loads(
     geometry = model.geometry
     poses = list(configuration.poses)
     loads = LoadSet()
-    parts = loads.parts
-    friction_power = damping_power = elastic_energy = 0.0
-
+    audit = _EnergyRates()
     for body, data in enumerate(geometry.bodies):
         pose = poses[body]
         loads.add(
             body, pose, pose.point(data.centre_of_gravity), np.array([0, 0, -data.submerged_weight])
         )
+    _add_shoes(model, configuration, poses, motions, element_load, loads, audit)
+    _add_heel_and_share(model, poses, motions, floor, element_load, loads, audit)
+    _add_cylinders(
+        loads,
+        audit,
+        poses,
+        motions,
+        model.depth_cylinder,
+        [(FRAME, pin) for pin in geometry.depth_cylinder_frame_pins],
+        [(arm, pin) for arm, pin in zip(ARMS, geometry.depth_cylinder_arm_pins, strict=True)],
+        depth_cylinder_commands,
+        "depth_cylinder",
+    )
+    if steering_cylinder_commands is None:
+        steering_cylinder_commands = model.steering_cylinder_commanded_lengths()
+    _add_cylinders(
+        loads,
+        audit,
+        poses,
+        motions,
+        model.steering_cylinder,
+        [(BODY, pin) for pin in geometry.steering_cylinder_body_pins],
+        [(FRAME, pin) for pin in geometry.steering_cylinder_frame_pins],
+        steering_cylinder_commands,
+        "steering_cylinder",
+    )
+    _add_towline(model, poses[BODY], motions[BODY], vessel_position, vessel_velocity, loads, audit)
+    loads.parts["friction_power"] = audit.friction_power
+    loads.parts["damping_power"] = audit.damping_power
+    loads.parts["elastic_energy"] = audit.elastic_energy
+    return loads
 
+
+@dataclass
+class _EnergyRates:
+    """The energy audit's sums over the elements, added in a fixed order (bitwise
+    repeatable): friction and damping power [W] and stored elastic energy [J]."""
+
+    friction_power: float = 0.0
+    damping_power: float = 0.0
+    elastic_energy: float = 0.0
+
+
+def _add_shoes(model, configuration, poses, motions, element_load, loads, audit) -> None:
+    """Shoe contact and shoe pitch stops of both sides, and their parts."""
+    parts = loads.parts
     for side, (arm, shoe_body) in enumerate(zip(ARMS, SHOES, strict=True)):
         shoe = element_load(
             ("shoe", side),
@@ -130,9 +173,9 @@ def evaluate_loads(
         parts.setdefault("skid_friction_force", []).append(shoe.parts["friction_force"])
         parts.setdefault("skid_lateral_force", []).append(shoe.parts["lateral_force"])
         parts.setdefault("skid_sinkage", []).append(shoe.parts["sinkage"])
-        friction_power += shoe.parts["friction_power"]
-        damping_power += shoe.parts["damping_power"]
-        elastic_energy += shoe.parts["stored_energy"]
+        audit.friction_power += shoe.parts["friction_power"]
+        audit.damping_power += shoe.parts["damping_power"]
+        audit.elastic_energy += shoe.parts["stored_energy"]
         stop_torque = 0.0
         pitch = shoe_pitch(configuration, side)
         if model.shoe_stops is not None:
@@ -144,11 +187,14 @@ def evaluate_loads(
             stop_torque = stop.torque
             loads.torque[shoe_body] += stop.torque * axis
             loads.torque[arm] -= stop.torque * axis
-            damping_power += stop.damping_power
-            elastic_energy += stop.stored_energy
+            audit.damping_power += stop.damping_power
+            audit.elastic_energy += stop.stored_energy
         parts.setdefault("shoe_pitch", []).append(pitch)
         parts.setdefault("shoe_stop_torque", []).append(stop_torque)
 
+
+def _add_heel_and_share(model, poses, motions, floor, element_load, loads, audit) -> None:
+    """Heel contact on the trench floor and the share's soil force on the body."""
     body_pose = poses[BODY]
     soil = element_load(
         "heel_and_share",
@@ -163,6 +209,7 @@ def evaluate_loads(
     )
     loads.force[BODY] += soil.force
     loads.torque[BODY] += soil.torque
+    parts = loads.parts
     for key in (
         "share_depth",
         "soil_force_static",
@@ -176,58 +223,45 @@ def evaluate_loads(
     parts["heel_normal_force"] = soil.parts["normal_force"]
     parts["heel_sinkage"] = soil.parts["sinkage"]
     parts["heel_friction_force"] = soil.parts["friction_force"]
-    friction_power += soil.parts["friction_power"]
-    damping_power += soil.parts["damping_power"]
-    elastic_energy += soil.parts["stored_energy"]
+    audit.friction_power += soil.parts["friction_power"]
+    audit.damping_power += soil.parts["damping_power"]
+    audit.elastic_energy += soil.parts["stored_energy"]
 
-    cylinder = model.depth_cylinder
-    for side, arm in enumerate(ARMS):
-        command = depth_cylinder_commands[side]
+
+def _add_cylinders(
+    loads, audit, poses, motions, cylinder, first_pins, second_pins, commands, name
+) -> None:
+    """A port/starboard pair of cylinders between ``first_pins`` and ``second_pins``
+    ((body, local point) each); parts ``{name}_force`` (thrust) and ``{name}_length``."""
+    for side, command in enumerate(commands):
         thrust, length, rate = _pin_force(
             loads,
             poses,
             motions,
-            (FRAME, geometry.depth_cylinder_frame_pins[side]),
-            (arm, geometry.depth_cylinder_arm_pins[side]),
+            first_pins[side],
+            second_pins[side],
             lambda length, rate, command=command: cylinder.thrust(length, rate, command),
         )
-        parts.setdefault("depth_cylinder_force", []).append(thrust)
-        parts.setdefault("depth_cylinder_length", []).append(length)
-        damping_power += cylinder.damping * rate**2
-        elastic_energy += 0.5 * cylinder.stiffness * (length - command) ** 2
+        loads.parts.setdefault(f"{name}_force", []).append(thrust)
+        loads.parts.setdefault(f"{name}_length", []).append(length)
+        audit.damping_power += cylinder.damping * rate**2
+        audit.elastic_energy += 0.5 * cylinder.stiffness * (length - command) ** 2
 
-    steering = model.steering_cylinder
-    if steering_cylinder_commands is None:
-        steering_cylinder_commands = model.steering_cylinder_commanded_lengths()
-    for side, command in enumerate(steering_cylinder_commands):
-        thrust, length, rate = _pin_force(
-            loads,
-            poses,
-            motions,
-            (BODY, geometry.steering_cylinder_body_pins[side]),
-            (FRAME, geometry.steering_cylinder_frame_pins[side]),
-            lambda length, rate, command=command: steering.thrust(length, rate, command),
-        )
-        parts.setdefault("steering_cylinder_force", []).append(thrust)
-        parts.setdefault("steering_cylinder_length", []).append(length)
-        damping_power += steering.damping * rate**2
-        elastic_energy += 0.5 * steering.stiffness * (length - command) ** 2
 
-    bridle_arm = body_pose.rotation @ geometry.tow_point
+def _add_towline(model, body_pose, body_motion, vessel_position, vessel_velocity, loads, audit):
+    """The towline's force at the bridle, and the vessel-end force."""
+    bridle_arm = body_pose.rotation @ model.geometry.tow_point
     bridle = body_pose.position + bridle_arm
-    bridle_velocity = motions[BODY].of_point(bridle_arm)
+    bridle_velocity = body_motion.of_point(bridle_arm)
     tow, tow_vessel = model.towline.line_forces(
         bridle, bridle_velocity, vessel_position, vessel_velocity
     )
-    elastic_energy += model.towline.stored_energy(bridle, vessel_position)
+    audit.elastic_energy += model.towline.stored_energy(bridle, vessel_position)
     loads.add(BODY, body_pose, bridle, tow)
+    parts = loads.parts
     parts["tow_force_vector"] = tow
     parts["tow_force_vessel_vector"] = np.asarray(tow_vessel, float)
     parts["tow_force_vessel"] = float(norm(tow_vessel))
     parts["bridle_position"] = bridle
     parts["bridle_velocity"] = bridle_velocity
     parts["towline_power"] = float(np.dot(tow, bridle_velocity))
-    parts["friction_power"] = friction_power
-    parts["damping_power"] = damping_power
-    parts["elastic_energy"] = elastic_energy
-    return loads
