@@ -13,7 +13,9 @@ Usage::
 
     python examples/studies/compare_share_models.py [--out DIR] [--depths 1.2 1.6 2.0 2.3]
 
-It prints a table and writes ``share_models.csv`` and ``share_models.png`` to DIR.
+It prints a table and writes ``share_models.csv`` and ``share_models.png`` to DIR, by
+default ``examples/out/share_models/`` (beside the example decks' own ``examples/out/``),
+whatever folder it is run from.
 """
 
 from __future__ import annotations
@@ -72,9 +74,16 @@ def compare(depths: list[float]) -> list[dict]:
     return rows
 
 
+#: Where the study writes without --out: examples/out/share_models, like the example decks'
+#: results (their output.directory is relative to the deck), not the caller's folder.
+DEFAULT_OUT = Path(__file__).resolve().parent.parent / "out" / "share_models"
+
+
 def main(argv: list[str] | None = None) -> list[dict]:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default="share_models", help="output folder")
+    parser.add_argument(
+        "--out", default=str(DEFAULT_OUT), help="output folder (default: examples/out/share_models)"
+    )
     parser.add_argument("--depths", type=float, nargs="+", default=[1.2, 1.6, 2.0, 2.3])
     arguments = parser.parse_args(argv)
     rows = compare(arguments.depths)

@@ -134,7 +134,7 @@ def _run_and_write(arguments, scenario, out: Path, created: Path | None, stop) -
     output = scenario.deck.output
     try:
         files = results.write(
-            out, plots=output.plots, documents=documents, timeseries_csv=output.timeseries_csv
+            out, plots=output.plots, documents=documents, timeseries_csv=output.csv
         )
     except OSError as error:
         print(
@@ -262,15 +262,53 @@ def _calibrate(arguments) -> int:
 
 
 def _presets(arguments) -> int:
+    from ploughsim.deck.new_deck import preset_description
     from ploughsim.deck.presets import load_preset, preset_names
 
-    for kind in ("ploughs", "soils"):
+    if arguments.name is not None:
+        try:
+            print(preset_description(arguments.name), end="")
+        except KeyError as error:
+            print(f"ploughsim presets: {error.args[0]}", file=sys.stderr)
+            return EXIT_DECK_ERROR
+        return 0
+    for kind in ("ploughs", "soils", "seabeds"):
         print(f"{kind}:")
         for name in preset_names(kind):
             data = load_preset(kind, name)
             print(f"  {name}: {data.get('description', '')}")
             for source in data.get("sources", []):
                 print(f"      - {source}")
+    return 0
+
+
+def _new(arguments) -> int:
+    from ploughsim.deck.errors import DeckError
+    from ploughsim.deck.new_deck import new_deck_text
+    from ploughsim.output.atomic import write_text_atomically
+
+    path = Path(arguments.deck)
+    if path.suffix != ".toml":
+        print(f"ploughsim new: the deck must be a .toml file, got {path}", file=sys.stderr)
+        return EXIT_DECK_ERROR
+    if path.exists() and not arguments.force:
+        print(f"ploughsim new: {path} exists; give --force to replace it", file=sys.stderr)
+        return EXIT_DECK_ERROR
+    if not path.parent.is_dir():
+        print(f"ploughsim new: no folder {path.parent}/ to write {path.name} in", file=sys.stderr)
+        return EXIT_DECK_ERROR
+    try:
+        text = new_deck_text(
+            arguments.plough, arguments.soil, arguments.seabed, arguments.duration, path.stem
+        )
+    except DeckError as error:
+        print(error, file=sys.stderr)
+        return EXIT_DECK_ERROR
+    write_text_atomically(path, text)  # whole or not at all
+    print(
+        f"deck written to {path}: check it with `ploughsim check {path}`, run it with "
+        f"`ploughsim run {path}`"
+    )
     return 0
 
 
@@ -323,9 +361,23 @@ def main(argv: list[str] | None = None) -> int:
     from ploughsim.studies.cli import add_study_commands
 
     add_study_commands(commands)
-    commands.add_parser("presets", help="list plough and soil presets").set_defaults(
-        handler=_presets
+    presets = commands.add_parser(
+        "presets", help="list the presets, or show one preset's values, units and sources"
     )
+    presets.add_argument("name", nargs="?", help="a preset's name: show its values")
+    presets.set_defaults(handler=_presets)
+    new = commands.add_parser(
+        "new", help="write a complete, commented deck from a plough, a soil and a seabed preset"
+    )
+    new.add_argument("deck", help="the .toml file to write")
+    new.add_argument("--plough", required=True, help="plough preset (ploughsim presets)")
+    new.add_argument("--soil", required=True, help="soil preset")
+    new.add_argument("--seabed", default="flat", help="seabed preset: flat (default), slope, ...")
+    new.add_argument(
+        "--duration", help='solver.duration to write, e.g. "60 s" (default: the job\'s)'
+    )
+    new.add_argument("--force", action="store_true", help="replace an existing file")
+    new.set_defaults(handler=_new)
     commands.add_parser("schema", help="print the deck's JSON Schema").set_defaults(handler=_schema)
     arguments = parser.parse_args(argv)
     return arguments.handler(arguments)

@@ -41,7 +41,7 @@ def _tag(model: type[BaseModel]) -> str | None:
     return field.default if field is not None and isinstance(field.default, str) else None
 
 
-def _sections_at(root: type[BaseModel], location: tuple[Any, ...]) -> list[type[BaseModel]]:
+def sections_at(root: type[BaseModel], location: tuple[Any, ...]) -> list[type[BaseModel]]:
     """The section models a location may refer to (several inside a discriminated union)."""
     models = [root]
     for part in location:
@@ -61,7 +61,7 @@ def _sections_at(root: type[BaseModel], location: tuple[Any, ...]) -> list[type[
 
 
 def _keys_at(root: type[BaseModel], location: tuple[Any, ...]) -> set[str]:
-    return {key for model in _sections_at(root, location) for key in model.model_fields}
+    return {key for model in sections_at(root, location) for key in model.model_fields}
 
 
 def format_location(location: tuple[Any, ...], root: type[BaseModel]) -> str:
@@ -100,7 +100,7 @@ def _union_members(root: type[BaseModel], location: tuple[Any, ...]) -> list[typ
     *parents, leaf = location
     return [
         inner
-        for model in _sections_at(root, tuple(parents))
+        for model in sections_at(root, tuple(parents))
         if leaf in model.model_fields
         for inner in _models(model.model_fields[leaf].annotation)
     ]

@@ -16,7 +16,7 @@ import math
 from pathlib import PurePath, PureWindowsPath
 from typing import Annotated, Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import AliasChoices, Field, field_validator, model_validator
 
 from ploughsim.deck.control_schema import DepthControl, Route, SteeringControl, check_waypoints
 from ploughsim.deck.quantities import (
@@ -599,8 +599,11 @@ class Output(Section):
         description="time between two recorded rows; 0 keeps every step (solver.record_every,"
         " when coarser, wins) [s]",
     )
-    timeseries_csv: bool = Field(
-        default=True, description="also write timeseries.csv (results.nc holds the same)"
+    csv: bool = Field(
+        default=False,
+        description="also write timeseries.csv, one row per recorded row (record_period); "
+        "results.nc holds the same (off by default: about 1.4 kB a row, 4 MB for 300 s)",
+        validation_alias=AliasChoices("csv", "timeseries_csv"),
     )
 
     @field_validator("directory")

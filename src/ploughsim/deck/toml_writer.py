@@ -77,7 +77,7 @@ def _is_array_of_tables(value: object) -> bool:
     return isinstance(value, list | tuple) and len(value) > 0 and all(_is_table(v) for v in value)
 
 
-def _inline(value: Any) -> str:
+def inline_value(value: Any) -> str:
     """Any value written inline (the right-hand side of ``key = value``)."""
     if isinstance(value, bool):  # before int: bool is a subclass of int
         return "true" if value else "false"
@@ -90,13 +90,13 @@ def _inline(value: Any) -> str:
     if isinstance(value, datetime.datetime | datetime.date | datetime.time):
         return value.isoformat()
     if isinstance(value, Mapping):
-        items = ", ".join(f"{_key(k)} = {_inline(v)}" for k, v in value.items())
+        items = ", ".join(f"{_key(k)} = {inline_value(v)}" for k, v in value.items())
         return "{ " + items + " }" if items else "{}"
     if isinstance(value, Sequence) and not isinstance(value, bytes | bytearray):
-        return "[" + ", ".join(_inline(item) for item in value) + "]"
+        return "[" + ", ".join(inline_value(item) for item in value) + "]"
     # numpy scalars and the like: accept anything that is really a float or an int.
     if hasattr(value, "item"):
-        return _inline(value.item())
+        return inline_value(value.item())
     raise TypeError(f"cannot write a value of type {type(value).__name__} to TOML")
 
 
@@ -104,7 +104,7 @@ def _table(table: Mapping[str, Any], path: list[str], lines: list[str]) -> None:
     """Append the key/value lines of ``table``, then its sub-tables under their headers."""
     for key, value in table.items():
         if not _is_table(value) and not _is_array_of_tables(value):
-            lines.append(f"{_key(key)} = {_inline(value)}")
+            lines.append(f"{_key(key)} = {inline_value(value)}")
     for key, value in table.items():
         child = [*path, _key(key)]
         if _is_table(value):
