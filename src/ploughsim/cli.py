@@ -26,6 +26,43 @@ def _shown_unit(units: str) -> tuple[str, float]:
     return {"N": ("kN", 1e-3)}.get(units, (units, 1.0))
 
 
+#: Width of the channel column: the longest name with its side, "... starboard".
+NAME_WIDTH = 34
+
+#: Labels of the two sides of a per-side channel, in the order of its ``skid`` dimension.
+SIDE_LABELS = ("port", "starboard")
+
+#: Relative difference of the mean vessel and plough speeds above which the summary says
+#: why they differ [-]: in calm water they agree to rounding.
+SPEED_NOTE_THRESHOLD = 0.02
+
+
+def _speed_note(summary: dict) -> list[str]:
+    """Why vessel_speed and speed differ, when they do (a tow point moving in a sea)."""
+    channels = summary["channels"]
+    vessel, plough = channels["vessel_speed"]["mean"], channels["speed"]["mean"]
+    if not isinstance(vessel, float) or abs(vessel - plough) <= SPEED_NOTE_THRESHOLD * plough:
+        return []
+    progress = summary["distance_m"] / summary["simulated_time_s"]
+    return [
+        f"  note: vessel_speed ({vessel:.4g} m/s) is the size of the tow point's horizontal "
+        "velocity, the surge and sway",
+        "  of its motion included: where the surge reverses the motion, its mean exceeds the "
+        f"track speed. speed ({plough:.4g} m/s)",
+        "  is the share tip's, whose oscillation the towline and the soil damp. The progress "
+        f"over the run: {progress:.4g} m/s.",
+    ]
+
+
+#: The statistics of a channel over the steady window, in the order of the columns.
+STATISTICS = ("mean", "minimum", "maximum")
+
+
+def _row(label: str, mean: float, low: float, high: float, unit: str) -> str:
+    """One channel row of the summary: mean, minimum and maximum in the shown unit."""
+    return f"  {label:<{NAME_WIDTH}}{mean:>12.4g}{low:>12.4g}{high:>12.4g}  {unit}"
+
+
 def _summary_table(summary: dict) -> str:
     from ploughsim.recording import variables as output_table
 
@@ -39,20 +76,21 @@ def _summary_table(summary: dict) -> str:
         return "\n".join([*lines, "no steps recorded"])
     lines += [
         f"steady window from t = {summary['steady_window_start_s']:.1f} s:",
-        f"  {'channel':<26}{'mean':>12}{'min':>12}{'max':>12}  unit",
+        f"  {'channel':<{NAME_WIDTH}}{'mean':>12}{'min':>12}{'max':>12}  unit",
     ]
     for name, values in channels.items():
         if not isinstance(values.get("mean"), float):
             continue
         unit, factor = _shown_unit(values["units"])
-        lines.append(
-            f"  {name:<26}{values['mean'] * factor:>12.4g}{values['minimum'] * factor:>12.4g}"
-            f"{values['maximum'] * factor:>12.4g}  {unit}"
-        )
+        statistics = (values[key] * factor for key in STATISTICS)
+        lines.append(_row(name, *statistics, unit))
     for name in output_table.summarised(output_table.SUMMARY_SIDES):
+        # one row a side, under the same mean/min/max columns as the other channels
         unit, factor = _shown_unit(channels[name]["units"])
-        port, starboard = (v * factor for v in channels[name]["mean"])
-        lines.append(f"  {name + ' (port/stbd)':<38}{port:>12.4g}{starboard:>12.4g}  {unit}")
+        values = channels[name]
+        for index, side in enumerate(SIDE_LABELS):
+            statistics = (values[key][index] * factor for key in STATISTICS)
+            lines.append(_row(f"{name} {side}", *statistics, unit))
     for name in output_table.summarised(output_table.SUMMARY_MAGNITUDE):
         unit, factor = _shown_unit(channels[name]["units"])
         lines.append(
@@ -61,6 +99,7 @@ def _summary_table(summary: dict) -> str:
             + f" {unit}"
         )
     lines.append(f"  energy balance error: {summary['energy_balance_error']:.2%}")
+    lines.extend(_speed_note(summary))
     for event in summary["events"]:
         lines.append(
             f"  event {event['kind']} at t = {event['time']:.2f} s, {event['distance']:.2f} m"

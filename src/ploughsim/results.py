@@ -263,6 +263,7 @@ class Results:
             channels[name] = {
                 "units": window[name].attrs["units"],
                 "mean": _over_time(window[name], "mean"),
+                "minimum": _over_time(window[name], "min"),
                 "maximum": _over_time(window[name], "max"),
             }
         (joint_name,) = output_table.summarised(output_table.SUMMARY_MAGNITUDE)

@@ -129,7 +129,7 @@ TIME_SERIES: tuple[OutputVariable, ...] = (
     OutputVariable(
         "speed",
         "m s-1",
-        "horizontal speed of the share tip",
+        "magnitude of the share tip's horizontal velocity",
         lambda context: context.signals.speed,
         summary=SUMMARY_RANGE,
     ),
@@ -368,7 +368,9 @@ TIME_SERIES: tuple[OutputVariable, ...] = (
     OutputVariable(
         "vessel_speed",
         "m s-1",
-        "horizontal speed of the vessel tow point",
+        "magnitude of the vessel tow point's horizontal velocity: the track speed plus the "
+        "surge and sway of its motion (heave excluded), so in a sea its mean exceeds the "
+        "track speed",
         lambda context: float(np.hypot(*context.signals.vessel_velocity[:2])),
         summary=SUMMARY_RANGE,
     ),
