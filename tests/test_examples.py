@@ -1,15 +1,46 @@
-"""The example decks run from the CLI and their results carry the documented variables."""
+"""The example decks run from the CLI, carry the documented variables and one physical
+figure each against an independent value: a published range for the plough's class, or a
+closed-form force balance.
+
+Published figures (src/ploughsim/references.py, docs/references.md#field-data):
+
+* pipeline ploughs of 130-250 t pull 80-220 t-force (785-2158 kN) in sands, soft silts and
+  clays up to about 5 kPa (Offshore Equipment Solutions): every pipeline-plough example's
+  mean tow force lies inside (measured 799 kN in soft clay to 1247 kN on the CPT profile);
+  the range catches a unit slip or a lost share or friction term, not a 20 % error;
+* a 15 t cable plough pulled typically 147 kN at up to 0.6 m and 1 km/h, with peaks of
+  461 kN (Baxter and Mueser 1971): the cable-plough example at 1.0 m must lie between the
+  two (measured 178 kN), and its steady state at 0.6 m within a factor of two of 147 kN
+  (measured 92 kN: the 1971 soil is not stated; the factor is the spread between our loose
+  and dense sand, 69-92 kN, widened to the published typical-to-peak ratio of about 3).
+
+The onshore decks (dry soil, no water) instead meet the lumped balance of a plough on a
+flat bed, T cos(theta) = mu (W + F_v - T sin(theta)) + F_s, with W the weight of every
+body, F_s = G_s gamma_dry D^3 and F_v its vertical part from the deck (measured 0.17 % off:
+the regularised friction is 0.18 % below Coulomb at 300 m/h; 0.5 % still catches a
+buoyancy wrongly applied onshore, -13 %, or the share's vertical force taken upward, -6 %).
+"""
 
 from __future__ import annotations
 
 import json
+import math
 import shutil
 from pathlib import Path
 
 import pytest
 import xarray as xr
 
+from ploughsim import load_scenario, steady_state
 from ploughsim.cli import main
+from ploughsim.references import (
+    BAXTER_MUESER_PEAK_PULL,
+    BAXTER_MUESER_TYPICAL_PULL,
+    OES_PIPELINE_PULL_RANGE,
+)
+
+#: Standard gravity [m/s2].
+GRAVITY = 9.80665
 
 REQUIRED = [
     "distance",
@@ -71,5 +102,38 @@ def test_example_runs_from_the_cli(example, tmp_path, capsys):
     assert data.attrs["termination"] == "completed"
     summary = json.loads((out / "summary.json").read_text())
     assert summary["channels"]["tow_force"]["mean"] > 0
-    assert (out / "timeseries.csv").stat().st_size > 0
+    assert not (out / "timeseries.csv").exists()  # opt-in: output.csv = true
     assert (out / "tow_force.png").exists()
+    check_physical_figure(example.stem, load_scenario(deck), summary["channels"])
+
+
+def _onshore_lumped_tow_force(scenario, tow_angle_deg: float) -> float:
+    """T from T cos(theta) = mu (W + F_v - T sin(theta)) + F_s, for one friction coefficient."""
+    plough, soil = scenario.deck.plough, scenario.deck.soil
+    masses = plough.body.mass + plough.steering.frame_mass
+    masses += 2.0 * (plough.skids.arm_mass + plough.skids.shoe_mass)
+    friction = plough.heel.friction_coefficient
+    assert plough.skids.friction_coefficient == friction  # the form needs one coefficient
+    depth = scenario.deck.control.target_depth
+    share = soil.static_coefficient * soil.dry_unit_weight * depth**3
+    angle = math.radians(tow_angle_deg)
+    pressing = GRAVITY * masses + soil.vertical_force_ratio * share
+    return (friction * pressing + share) / (math.cos(angle) + friction * math.sin(angle))
+
+
+def check_physical_figure(stem: str, scenario, channels: dict) -> None:
+    """Each example's tow force against its independent value (see the module docstring)."""
+    tow = channels["tow_force"]["mean"]
+    if scenario.deck.plough.preset == "pipeline-plough-180t":
+        low, high = OES_PIPELINE_PULL_RANGE
+        assert low <= tow <= high, f"{stem}: {tow / 1e3:.0f} kN outside the class's 785-2158 kN"
+    elif stem == "cable_plough":
+        assert BAXTER_MUESER_TYPICAL_PULL < tow < BAXTER_MUESER_PEAK_PULL
+        published_case = scenario.with_changes({"control.target_depth": "0.6 m"})
+        shallow = steady_state(published_case).tow_force
+        assert 0.5 < shallow / BAXTER_MUESER_TYPICAL_PULL < 2.0
+    elif scenario.deck.seabed.water_depth == 0.0:
+        expected = _onshore_lumped_tow_force(scenario, channels["tow_angle"]["mean"])
+        assert tow == pytest.approx(expected, rel=5e-3)
+    else:
+        raise AssertionError(f"{stem}: no physical figure checked; add one here")

@@ -113,3 +113,28 @@ def references_for(soil_model: str, towline_kind: str) -> tuple[str, ...]:
 def references_text(soil_model: str, towline_kind: str) -> str:
     """:func:`references_for` joined by ``"; "``: the ``references`` attribute of a run."""
     return "; ".join(references_for(soil_model, towline_kind))
+
+
+# Published full-scale figures the example decks are checked against (tests/test_examples.py;
+# described in docs/references.md#field-data). Vendor and abstract figures: orders of
+# magnitude for a class of plough, not test records of ours.
+
+#: Baxter and Mueser (1971): a 15 t cable plough, burial up to 0.6 m at 1 km/h.
+BAXTER_MUESER_1971 = (
+    "Baxter and Mueser (1971), cable plough sea trials, IEEE Transactions on Communication "
+    "Technology, doi:10.1109/TCOM.1971.1090756 (15 t plough, up to 0.6 m, 1 km/h: typical "
+    "pull 15 000 kgf, 147 kN, peaks 47 000 kgf, 461 kN)"
+)
+#: Its typical pull at 0.6 m and 1 km/h [N] (15 000 kgf).
+BAXTER_MUESER_TYPICAL_PULL = 15_000 * 9.80665
+#: Its peak pull [N] (47 000 kgf).
+BAXTER_MUESER_PEAK_PULL = 47_000 * 9.80665
+
+#: Offshore Equipment Solutions: the pull of pipeline ploughs of 130-250 t in sands, soft
+#: silts and clays up to about 5 kPa, at up to 1.5-1.7 m and 15 m/min.
+OES_PIPELINE_PLOUGHS = (
+    "Offshore Equipment Solutions, Trenching considerations - pipelines, "
+    "http://oes.net.au/optc_pipelines.shtml (ploughs of 130-250 t pull 80-220 t)"
+)
+#: The pull range of those ploughs [N] (80 and 220 tonne-force).
+OES_PIPELINE_PULL_RANGE = (80_000 * 9.80665, 220_000 * 9.80665)
