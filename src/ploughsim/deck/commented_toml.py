@@ -175,7 +175,8 @@ def commented_section(
             lines.extend(_sources_lines(value))
             continue
         meaning = field_meaning(model, key)
-        origin = notes.get((*note_path, key), source)
+        # a key without its own comment takes its table header's (``# ASSUMED shape``)
+        origin = notes.get((*note_path, key), header_note or source)
         comment = f"{meaning}; source: {origin}" if meaning else f"source: {origin}"
         if key == "description":
             comment = ""
