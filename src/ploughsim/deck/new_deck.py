@@ -119,7 +119,11 @@ def new_deck_text(
     plough_data = _choose("ploughs", plough, "--plough")
     _choose("soils", soil, "--soil")
     seabed_data = _choose("seabeds", seabed, "--seabed")
-    job = load_preset("jobs", plough)  # every plough preset comes with its job
+    if plough not in preset_names("jobs"):  # a plough preset added without its job
+        raise DeckError(
+            [("--plough", f"preset {plough!r} has no job ({preset_file('jobs', plough)})")]
+        )
+    job = load_preset("jobs", plough)
     job_notes = line_comments(_preset_text("jobs", plough))
     seabed_notes = line_comments(_preset_text("seabeds", seabed))
     title = f"{plough_data['description'].split(',')[0]} in {soil}, {seabed} seabed"
