@@ -406,3 +406,25 @@ def test_junk_under_any_key_is_accepted_or_refused_with_printable_keys(key, junk
         text = str(error)
         assert all(line.isprintable() for line in text.splitlines()), text
         assert "(deck)" not in text or key.count(".") == 0, text
+
+
+def test_output_to_a_closed_pipe_is_not_a_traceback():
+    """``ploughsim presets | head -1``: the reader leaves early; before, a BrokenPipeError
+    traceback. The pipe's reading end is closed before the command starts, so the first
+    write that reaches it fails, whatever the buffering."""
+    import os
+    import subprocess
+    import sys
+
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        done = subprocess.run(
+            [sys.executable, "-c", "import sys; from ploughsim.cli import main; "
+             "sys.exit(main(['presets']))"],
+            stdout=write_end, stderr=subprocess.PIPE, timeout=120, check=False,
+        )  # fmt: skip
+    finally:
+        os.close(write_end)
+    assert b"Traceback" not in done.stderr
+    assert done.returncode == 0

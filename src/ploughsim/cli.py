@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -419,7 +420,13 @@ def main(argv: list[str] | None = None) -> int:
     new.set_defaults(handler=_new)
     commands.add_parser("schema", help="print the deck's JSON Schema").set_defaults(handler=_schema)
     arguments = parser.parse_args(argv)
-    return arguments.handler(arguments)
+    try:
+        return arguments.handler(arguments)
+    except BrokenPipeError:
+        # the reader went away (``ploughsim presets | head``): not an error of ours; point
+        # stdout at devnull so the interpreter's final flush does not raise again
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":
