@@ -8,11 +8,23 @@ Public API::
     results.data                                   # xarray.Dataset
 """
 
-from ploughsim.deck.loader import DeckError, Scenario, load_scenario
-from ploughsim.results import Results
-from ploughsim.simulation import simulate
-from ploughsim.steady import SteadyState, SteadyStateError, steady_state
+from importlib import import_module
+
 from ploughsim.version import __version__
+
+#: Public name -> the module it comes from, imported on first use (PEP 562): a command
+#: such as ``ploughsim presets`` or ``ploughsim --version`` then imports neither the
+#: engine nor MoorPy, scipy.optimize, xarray or Dask.
+_LAZY = {
+    "DeckError": "ploughsim.deck.loader",
+    "Scenario": "ploughsim.deck.loader",
+    "load_scenario": "ploughsim.deck.loader",
+    "Results": "ploughsim.results",
+    "simulate": "ploughsim.simulation",
+    "SteadyState": "ploughsim.steady",
+    "SteadyStateError": "ploughsim.steady",
+    "steady_state": "ploughsim.steady",
+}
 
 __all__ = [
     "DeckError",
@@ -25,3 +37,15 @@ __all__ = [
     "simulate",
     "steady_state",
 ]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        value = getattr(import_module(_LAZY[name]), name)
+        globals()[name] = value  # once imported, an ordinary attribute
+        return value
+    raise AttributeError(f"module 'ploughsim' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))

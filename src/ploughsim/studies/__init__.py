@@ -4,22 +4,22 @@ Studies never reach inside the engine; they call the public API (``steady_state`
 ``simulate``) in case functions and label the results with xarray.
 
 The study functions (:func:`sandwave_study`, :func:`steering_study`,
-:func:`slopes_study`, :func:`towline_study`) are imported on first use, so that importing
-:func:`add_study_commands` for the command line does not load the engine.
+:func:`slopes_study`, :func:`towline_study`) and the sweep runner are imported on first
+use, so that importing :func:`add_study_commands` for the command line loads neither the
+engine nor xarray, matplotlib or Dask.
 """
 
 import importlib
 
 from ploughsim.studies.cli import add_study_commands
-from ploughsim.studies.sweep import (
-    SweepAxis,
-    SweepStoreError,
-    run_sweep,
-    scenario_provenance,
-    sweep_points,
-)
 
+# imported on first use: the sweep runner pulls in xarray, the writers and matplotlib
 _LAZY = {
+    "SweepAxis": "ploughsim.studies.sweep",
+    "SweepStoreError": "ploughsim.studies.sweep",
+    "run_sweep": "ploughsim.studies.sweep",
+    "scenario_provenance": "ploughsim.studies.sweep",
+    "sweep_points": "ploughsim.studies.sweep",
     "sandwave_study": "ploughsim.studies.sandwaves",
     "slopes_study": "ploughsim.studies.slopes",
     "steering_study": "ploughsim.studies.steering",
