@@ -32,6 +32,7 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
         ("ploughsim.deck",),
         (
             "ploughsim.model",
+            "ploughsim.laws",  # the compiled force laws the model, soil and terrain call
             "ploughsim.soil",
             "ploughsim.share",
             "ploughsim.terrain",

@@ -17,13 +17,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ploughsim.model.contact import point_contact
+from ploughsim.laws.contact import body_points_contact
+from ploughsim.laws.share import share_force_law
 from ploughsim.model.seabed import Seabed
 from ploughsim.model.soil import SoilModel
-from ploughsim.model.vectors import cross, norm
 
-#: Regularisation speed of the share's forward and sideways resistance [m/s].
-SHARE_REGULARISATION_SPEED = 0.005
+
+def forward_speed_of(rotation, velocity) -> float:
+    """Speed of the reference point along the body's horizontal heading [m/s]."""
+    forward_x, forward_y = float(rotation[0][0]), float(rotation[1][0])
+    length = math.sqrt(forward_x * forward_x + forward_y * forward_y)
+    forward_x, forward_y = forward_x / length, forward_y / length
+    return float(velocity[0]) * forward_x + float(velocity[1]) * forward_y
 
 
 @dataclass
@@ -35,10 +40,18 @@ class BodyLoad:
     parts: dict[str, float] = field(default_factory=dict)
 
 
-def _horizontal_heading(rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    forward = np.array([rotation[0, 0], rotation[1, 0], 0.0])
-    forward /= norm(forward)
-    return forward, np.array([-forward[1], forward[0], 0.0])
+#: Names of the contact law's outputs after its force and torque, in its order.
+_CONTACT_PARTS = (
+    "normal_force",
+    "sinkage",
+    "friction_force",
+    "lateral_force",
+    "friction_power",
+    "damping_power",
+    "stored_energy",
+)
+_NO_HEIGHTS = np.zeros(0)
+_NO_NORMALS = np.zeros((0, 3))
 
 
 def _contacts(
@@ -47,73 +60,47 @@ def _contacts(
     rotation: np.ndarray,
     velocity: np.ndarray,
     angular_velocity: np.ndarray,
-    surface: Callable[[float, float], float],
+    floor: Callable[[float, float], float] | None,
     seabed: Seabed,
     stiffness: float,
     damping: float,
     friction_along: float,
     friction_across: float,
 ) -> BodyLoad:
-    """Sum of point contacts of body points against a surface z = surface(x, y)."""
-    # Plain floats throughout: the engine calls this several times a step, and small numpy
-    # arrays cost more in overhead than the arithmetic (the terrain also has a float path).
-    fx = fy = fz = tx = ty = tz = 0.0
-    normal_total = friction_total = lateral_total = 0.0
-    deepest = -math.inf  # the largest penetration of any point (negative: clear of it) [m]
-    friction_power = damping_power = stored = 0.0
-    along = _horizontal_heading(rotation)[0].tolist()
-    vx, vy, vz = velocity.tolist()
-    wx, wy, wz = angular_velocity.tolist()
-    px, py, pz = position.tolist()
-    for ax, ay, az in (rotation @ points_local.T).T.tolist():
-        x, y, z = px + ax, py + ay, pz + az
-        point_velocity = (vx + wy * az - wz * ay, vy + wz * ax - wx * az, vz + wx * ay - wy * ax)
-        nx, ny, nz = seabed.normal(x, y).tolist()
-        penetration = (surface(x, y) - z) * nz
-        deepest = max(deepest, penetration)
-        along_normal = along[0] * nx + along[1] * ny + along[2] * nz
-        sx, sy, sz = (
-            along[0] - along_normal * nx,
-            along[1] - along_normal * ny,
-            along[2] - along_normal * nz,
-        )
-        length = math.sqrt(sx * sx + sy * sy + sz * sz)
-        sx, sy, sz = sx / length, sy / length, sz / length
-        result = point_contact(
-            penetration,
-            point_velocity,
-            (nx, ny, nz),
-            (sx, sy, sz),
-            stiffness,
-            damping,
-            friction_along,
-            friction_across,
-        )
-        cx, cy, cz = result.force
-        fx, fy, fz = fx + cx, fy + cy, fz + cz
-        tx, ty, tz = tx + ay * cz - az * cy, ty + az * cx - ax * cz, tz + ax * cy - ay * cx
-        normal_total += result.normal_force
-        friction_total += norm(result.friction_force)
-        # sideways (across the shoe, port positive) part: normal x along_surface
-        lateral_total += (
-            cx * (ny * sz - nz * sy) + cy * (nz * sx - nx * sz) + cz * (nx * sy - ny * sx)
-        )
-        friction_power += result.friction_power
-        damping_power += result.damping_power
-        stored += result.stored_energy
-    force, torque = np.array((fx, fy, fz)), np.array((tx, ty, tz))
+    """Sum of point contacts of body points against the seabed, or a floor z = floor(x, y).
+
+    The law is :func:`ploughsim.laws.contact.body_points_contact`. The seabed normals come
+    from its compiled table when it has one; otherwise (features, gridded bathymetry) they
+    and the heights are evaluated here point by point and handed to the same law.
+    """
+    position = np.asarray(position, dtype=float)
+    rotation = np.asarray(rotation, dtype=float)
+    velocity = np.asarray(velocity, dtype=float)
+    angular_velocity = np.asarray(angular_velocity, dtype=float)
+    table = seabed.table
+    heights, normals = _NO_HEIGHTS, _NO_NORMALS
+    if floor is not None or table.shape[0] == 0:
+        world = (position + points_local @ rotation.T).tolist()
+        surface = seabed.height if floor is None else floor
+        heights = np.array([surface(x, y) for x, y, _ in world])
+        if table.shape[0] == 0:
+            normals = np.array([seabed.normal(x, y) for x, y, _ in world])
+    out = body_points_contact(
+        points_local,
+        position,
+        rotation,
+        velocity,
+        angular_velocity,
+        table,
+        heights,
+        normals,
+        stiffness,
+        damping,
+        friction_along,
+        friction_across,
+    )
     return BodyLoad(
-        force,
-        torque,
-        {
-            "normal_force": normal_total,
-            "sinkage": deepest,
-            "friction_force": friction_total,
-            "lateral_force": lateral_total,
-            "friction_power": friction_power,
-            "damping_power": damping_power,
-            "stored_energy": stored,
-        },
+        np.array(out[0:3]), np.array(out[3:6]), dict(zip(_CONTACT_PARTS, out[6:], strict=True))
     )
 
 
@@ -141,7 +128,7 @@ class ShoeContact:
             rotation,
             velocity,
             angular_velocity,
-            self.seabed.height,
+            None,
             self.seabed,
             self.stiffness / count,
             self.damping / count,
@@ -197,28 +184,25 @@ class HeelAndShare:
             self.heel_friction,
             self.heel_friction,
         )
-        forward, sideways = _horizontal_heading(rotation)
         depth = self.share_depth(position)
-        forward_speed = float(np.dot(velocity, forward))
-        sideways_speed = float(np.dot(velocity, sideways))
+        forward_speed = float(forward_speed_of(rotation, velocity))
         resistance = self.soil.resistance(depth, forward_speed, distance=float(position[0]))
-        regularised = math.sqrt(
-            forward_speed**2 + sideways_speed**2 + SHARE_REGULARISATION_SPEED**2
+        centre = resistance.centre_of_pressure
+        fx, fy, fz, tx, ty, tz, along, height, horizontal, soil_power = share_force_law(
+            np.asarray(rotation, dtype=float),
+            np.asarray(velocity, dtype=float),
+            np.asarray(angular_velocity, dtype=float),
+            depth,
+            resistance.forward,
+            resistance.lateral_coefficient,
+            resistance.vertical,
+            centre is not None,
+            0.0 if centre is None else centre[0],
+            0.0 if centre is None else centre[1],
+            self.penetration_angle,
         )
-        share_force = (
-            -resistance.forward * forward_speed / regularised * forward
-            - resistance.lateral_coefficient * sideways_speed / regularised * sideways
-            - np.array([0.0, 0.0, resistance.vertical])
-        )
-        if resistance.centre_of_pressure is None:
-            lever = max(depth, 0.0) / 3.0
-            along, height = -lever / math.tan(self.penetration_angle), lever
-        else:
-            along, height = resistance.centre_of_pressure
-        application = along * forward + np.array([0.0, 0.0, height])
-        application_velocity = velocity + cross(angular_velocity, application)
-        heel.force += share_force
-        heel.torque += cross(application, share_force)
+        heel.force += (fx, fy, fz)
+        heel.torque += (tx, ty, tz)
         heel.parts.update(
             {
                 "share_depth": depth,
@@ -227,8 +211,8 @@ class HeelAndShare:
                 "share_vertical_force": resistance.vertical,
                 "share_centre_of_pressure": (along, height),
                 "share_force_terms": dict(resistance.terms),
-                "share_horizontal_force": float(norm(share_force[:2])),
-                "soil_power": float(np.dot(share_force, application_velocity)),
+                "share_horizontal_force": horizontal,
+                "soil_power": soil_power,
             }
         )
         return heel

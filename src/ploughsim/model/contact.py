@@ -28,13 +28,13 @@ multibody codes (e.g. Exudyn's contact elements, Gerstmayr 2023).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
-#: Regularisation speed of the friction law [m/s].
-FRICTION_REGULARISATION_SPEED = 0.005
-#: Penetration over which the contact damping grows from zero to its full value [m].
-DAMPING_RAMP_DEPTH = 1e-3
+from ploughsim.laws.contact import (  # noqa: F401  (re-exported: the law's constants)
+    DAMPING_RAMP_DEPTH,
+    FRICTION_REGULARISATION_SPEED,
+    point_contact_law,
+)
 
 
 @dataclass(frozen=True)
@@ -76,38 +76,23 @@ def point_contact(
     friction_along, friction_across
         Coulomb coefficients along and across the shoe [-].
     """
-    if penetration <= 0.0:
-        return ContactResult(0.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0, 0.0, 0.0)
-    vn = sum(v * n for v, n in zip(velocity, normal, strict=True))
-    # Damping acts on the approach speed (-vn); the sum is clipped so the bed never pulls.
-    elastic = stiffness * penetration
-    ramp = min(penetration / DAMPING_RAMP_DEPTH, 1.0)
-    normal_force = max(0.0, elastic - ramp * damping * vn)
-    damping_force = normal_force - elastic
-    slip = [v - vn * n for v, n in zip(velocity, normal, strict=True)]
-    across = (
-        normal[1] * along[2] - normal[2] * along[1],
-        normal[2] * along[0] - normal[0] * along[2],
-        normal[0] * along[1] - normal[1] * along[0],
+    normal_force, fx, fy, fz, tx, ty, tz, friction_power, damping_power, stored = point_contact_law(
+        float(penetration),
+        *(float(v) for v in velocity),
+        *(float(n) for n in normal),
+        *(float(a) for a in along),
+        stiffness,
+        damping,
+        friction_along,
+        friction_across,
     )
-    slip_along = sum(s * a for s, a in zip(slip, along, strict=True))
-    slip_across = sum(s * a for s, a in zip(slip, across, strict=True))
-    scale = normal_force / math.sqrt(
-        slip_along**2 + slip_across**2 + FRICTION_REGULARISATION_SPEED**2
-    )
-    friction = tuple(
-        -scale * (friction_along * slip_along * a + friction_across * slip_across * c)
-        for a, c in zip(along, across, strict=True)
-    )
-    force = tuple(f + normal_force * n for f, n in zip(friction, normal, strict=True))
-    friction_power = sum(f * s for f, s in zip(friction, slip, strict=True))
     return ContactResult(
         normal_force=normal_force,
-        force=force,  # type: ignore[arg-type]
-        friction_force=friction,  # type: ignore[arg-type]
+        force=(fx, fy, fz),
+        friction_force=(tx, ty, tz),
         friction_power=friction_power,
-        damping_power=-damping_force * vn,
-        stored_energy=0.5 * stiffness * penetration**2,
+        damping_power=damping_power,
+        stored_energy=stored,
     )
 
 

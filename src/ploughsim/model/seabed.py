@@ -27,6 +27,9 @@ class Seabed:
         self.height = terrain.height
         self.normal = terrain.normal
         self.gradient = terrain.gradient
+        #: The terrain encoded for the compiled laws (:mod:`ploughsim.laws.terrain`); no
+        #: rows when a component has no encoding (the laws then get heights and normals).
+        self.table = terrain.table
 
     @property
     def water_depth(self) -> float:

@@ -27,6 +27,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ploughsim.laws.stops import pitch_stop_law
+
 
 @dataclass(frozen=True)
 class StopResult:
@@ -62,16 +64,13 @@ class ShoePitchStops:
 
     def evaluate(self, pitch: float, rate: float) -> StopResult:
         """Torque on the shoe at pitch ``pitch`` [rad] and pitch rate ``rate`` [rad/s]."""
-        if pitch > self.maximum:
-            overshoot = pitch - self.maximum
-        elif pitch < self.minimum:
-            overshoot = pitch - self.minimum
-        else:
-            return StopResult(0.0, 0.0, 0.0)
-        elastic = -self.stiffness * overshoot
-        torque = elastic - self.damping * rate
-        # the stop pushes back, never pulls the shoe onto itself
-        if torque * overshoot > 0.0:
-            torque = 0.0
-        damping_torque = torque - elastic
-        return StopResult(torque, 0.5 * self.stiffness * overshoot**2, -damping_torque * rate)
+        return StopResult(
+            *pitch_stop_law(
+                float(pitch),
+                float(rate),
+                self.minimum,
+                self.maximum,
+                self.stiffness,
+                self.damping,
+            )
+        )

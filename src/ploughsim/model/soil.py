@@ -33,14 +33,16 @@ inputs; the shipped presets say which are assumed.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Protocol
 
-#: Unit weight of sea water [N/m3] (1025 kg/m3 x 9.80665 m/s2).
-WATER_UNIT_WEIGHT = 1025.0 * 9.80665
-#: Atmospheric pressure head used in the cavitation limit [m of water].
-ATMOSPHERIC_HEAD = 10.3
+from ploughsim.laws.soil import (  # noqa: F401  (re-exported: the laws' constants)
+    ATMOSPHERIC_HEAD,
+    WATER_UNIT_WEIGHT,
+    clay_share_law,
+    dilatancy_rate_law,
+    sand_share_law,
+)
 
 
 def dilatancy_rate_force(
@@ -72,12 +74,14 @@ def dilatancy_rate_force(
     rate_coefficient, cavitation_coefficient
         G_d and G_cav [-].
     """
-    speed = max(speed, 0.0)
-    if depth <= 0.0 or water_depth <= 0.0 or rate_coefficient <= 0.0 or speed <= 0.0:
-        return 0.0
-    darcy = rate_coefficient * WATER_UNIT_WEIGHT * speed / permeability * depth**3
-    cap = cavitation_coefficient * WATER_UNIT_WEIGHT * (water_depth + ATMOSPHERIC_HEAD) * depth**2
-    return darcy * cap / (darcy + cap) if cap > 0.0 else darcy
+    return dilatancy_rate_law(
+        float(depth),
+        float(speed),
+        float(permeability),
+        float(water_depth),
+        float(rate_coefficient),
+        float(cavitation_coefficient),
+    )
 
 
 @dataclass(frozen=True)
@@ -118,24 +122,19 @@ class SandCathieWintgensModel:
 
         ``distance`` along the route [m] matters only to soils that vary along it.
         """
-        if depth <= 0.0:
-            return ShareResistance(0.0, 0.0, 0.0, 0.0)
-        static = self.static_coefficient * self.unit_weight * depth**3
-        rate = dilatancy_rate_force(
-            depth,
-            speed,
-            self.permeability,
-            self.water_depth,
+        static, rate, vertical, lateral = sand_share_law(
+            float(depth),
+            float(speed),
+            self.unit_weight,
+            self.static_coefficient,
             self.rate_coefficient,
             self.cavitation_coefficient,
+            self.permeability,
+            self.water_depth,
+            self.vertical_force_ratio,
+            self.lateral_resistance_ratio,
         )
-        forward = static + rate
-        return ShareResistance(
-            static,
-            rate,
-            self.vertical_force_ratio * forward,
-            self.lateral_resistance_ratio * static,
-        )
+        return ShareResistance(static, rate, vertical, lateral)
 
 
 @dataclass(frozen=True)
@@ -154,18 +153,17 @@ class ClayUndrainedModel:
 
         ``distance`` along the route [m] matters only to soils that vary along it.
         """
-        if depth <= 0.0:
-            return ShareResistance(0.0, 0.0, 0.0, 0.0)
-        static = self.clay_coefficient * self.undrained_shear_strength * depth**2
-        ratio = max(speed, self.reference_velocity) / self.reference_velocity
-        rate = static * self.rate_factor_per_log_cycle * math.log10(ratio)
-        forward = static + rate
-        return ShareResistance(
-            static,
-            rate,
-            self.vertical_force_ratio * forward,
-            self.lateral_resistance_ratio * static,
+        static, rate, vertical, lateral = clay_share_law(
+            float(depth),
+            float(speed),
+            self.undrained_shear_strength,
+            self.clay_coefficient,
+            self.rate_factor_per_log_cycle,
+            self.reference_velocity,
+            self.vertical_force_ratio,
+            self.lateral_resistance_ratio,
         )
+        return ShareResistance(static, rate, vertical, lateral)
 
 
 class SoilModel(Protocol):

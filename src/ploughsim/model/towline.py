@@ -24,6 +24,7 @@ from moorpy.Catenary import catenary
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import PchipInterpolator
 
+from ploughsim.laws.towline import elastic_tension_law, piecewise_cubic
 from ploughsim.model.vectors import norm
 
 Vector = NDArray[np.float64]
@@ -133,36 +134,39 @@ class ElasticTowline:
         self, p_bridle: ArrayLike, v_bridle: ArrayLike, p_vessel: ArrayLike, v_vessel: ArrayLike
     ) -> float:
         """Line tension [N], >= 0, from end positions [m] and velocities [m/s]."""
-        chord, distance = self._chord(p_bridle, p_vessel)
-        stretch = distance - self.unstretched_length
-        # Damping acts only on a taut line: a slack line that is closing up must carry nothing.
-        if stretch <= 0.0:
-            return 0.0
-        # paying out slackens the line as much as the ends closing up would
-        closing = float(chord @ (_as_vector(v_vessel) - _as_vector(v_bridle))) / distance
-        stretch_rate = closing - self.payout_rate
-        return max(0.0, self.stiffness * stretch + self.damping * stretch_rate)
+        return self._law(p_bridle, v_bridle, p_vessel, v_vessel)[0]
+
+    def _law(
+        self, p_bridle: ArrayLike, v_bridle: ArrayLike, p_vessel: ArrayLike, v_vessel: ArrayLike
+    ) -> tuple[float, float, float, Vector]:
+        """Tension [N], distance [m], stretch rate [m/s] and the chord bridle to vessel [m]."""
+        chord = _as_vector(p_vessel) - _as_vector(p_bridle)
+        closing = _as_vector(v_vessel) - _as_vector(v_bridle)
+        tension, distance, rate = elastic_tension_law(
+            *chord.tolist(),
+            *closing.tolist(),
+            self.stiffness,
+            self.unstretched_length,
+            self.damping,
+            self.payout_rate,
+        )
+        return tension, distance, rate, chord
 
     def damping_power(
         self, p_bridle: ArrayLike, v_bridle: ArrayLike, p_vessel: ArrayLike, v_vessel: ArrayLike
     ) -> float:
         r"""Power dissipated by the line's damping, :math:`c\,\dot\delta^2` when taut [W]."""
-        chord, distance = self._chord(p_bridle, p_vessel)
-        if distance - self.unstretched_length <= 0.0 or self.damping == 0.0:
+        if self.damping == 0.0:
             return 0.0
-        closing = float(chord @ (_as_vector(v_vessel) - _as_vector(v_bridle))) / distance
-        rate = closing - self.payout_rate
+        tension, _, rate, _ = self._law(p_bridle, v_bridle, p_vessel, v_vessel)
         # the tension-only clamp: a line whose damping would push carries nothing
-        if self.tension(p_bridle, v_bridle, p_vessel, v_vessel) <= 0.0:
-            return 0.0
-        return self.damping * rate**2
+        return self.damping * rate**2 if tension > 0.0 else 0.0
 
     def force_on_plough(
         self, p_bridle: ArrayLike, v_bridle: ArrayLike, p_vessel: ArrayLike, v_vessel: ArrayLike
     ) -> Vector:
         """World force on the plough at the bridle point [N], pointing toward the vessel."""
-        chord, distance = self._chord(p_bridle, p_vessel)
-        tension = self.tension(p_bridle, v_bridle, p_vessel, v_vessel)
+        tension, distance, _, chord = self._law(p_bridle, v_bridle, p_vessel, v_vessel)
         return tension * chord / distance if tension > 0.0 else np.zeros(3)
 
     def force_on_vessel(
@@ -458,10 +462,16 @@ class TabulatedCatenary(_PlanarForces):
         self.vertical_span_tolerance = float(vertical_span_tolerance)
         spans = self.horizontal_spans
         self._breaks = np.array([spans[0], *kinks, spans[-1]])
-        self._pieces = [
+        pieces = [
             PchipInterpolator(spans[inside], table[inside], axis=0)
             for inside in ((spans >= a) & (spans <= b) for a, b in pairwise(self._breaks))
         ]
+        # the pieces merged into one piecewise cubic for the compiled evaluation; a kink is
+        # the first break of the piece after it, as the pieces' own search had it
+        self._cubic_breaks = np.concatenate([pieces[0].x] + [p.x[1:] for p in pieces[1:]])
+        self._cubic_coefficients = np.ascontiguousarray(
+            np.concatenate([p.c for p in pieces], axis=1)
+        )
 
     @property
     def horizontal_span_range(self) -> tuple[float, float]:
@@ -485,9 +495,11 @@ class TabulatedCatenary(_PlanarForces):
                 f"vertical span {vertical_span:.6g} m differs from the tabulated "
                 f"{self.vertical_span:.6g} m by more than {self.vertical_span_tolerance:.3g} m"
             )
-        piece = np.searchsorted(self._breaks, horizontal_span, side="right") - 1
-        values = self._pieces[min(max(piece, 0), len(self._pieces) - 1)](horizontal_span)
-        return CatenaryEndForces(*(float(value) for value in values))
+        values = np.empty(self._cubic_coefficients.shape[2])
+        piecewise_cubic(
+            self._cubic_breaks, self._cubic_coefficients, float(horizontal_span), values
+        )
+        return CatenaryEndForces(*values.tolist())
 
 
 class TabulatedCatenaryFamily(_PlanarForces):

@@ -39,6 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ploughsim.laws.soil import geometric_depth_table_row
 from ploughsim.model.soil import ShareResistance, dilatancy_rate_force
 from ploughsim.share.strips import CuttingStrips, MouldboardFlow
 from ploughsim.soil.layers import SoilSlice
@@ -693,22 +694,17 @@ class WedgeMechanicsModel:
     def _row(self, depth: float) -> list[float]:
         """Table row at ``depth`` (0 < depth <= H): forces [N], centre of pressure [m]."""
         table = self._table
-        position = (math.log(depth) - table.log_first) / table.log_step
-        last = table.values.shape[0] - 1
-        force_count = table.values.shape[1] - 2
-        if position >= last:
-            row = table.values[last]
-        elif position >= 0.0:
-            index = int(position)
-            fraction = position - index
-            row = table.values[index] * (1.0 - fraction) + table.values[index + 1] * fraction
-        else:
-            factor = (depth / table.depths[0]) ** (table.small_depth_exponent - 2.0)
-            row = table.values[0].copy()
-            row[:force_count] *= factor
-        values = row.tolist()
-        square = depth * depth
-        return [v * square for v in values[:force_count]] + values[force_count:]
+        row = np.empty(table.values.shape[1])
+        geometric_depth_table_row(
+            table.values,
+            float(table.depths[0]),
+            table.log_first,
+            table.log_step,
+            table.small_depth_exponent,
+            float(depth),
+            row,
+        )
+        return row.tolist()
 
     def resistance(self, depth: float, speed: float, distance: float = 0.0) -> ShareResistance:
         """Share resistance at share depth ``depth`` [m] and forward speed ``speed`` [m/s].

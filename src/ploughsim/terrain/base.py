@@ -45,6 +45,11 @@ class HeightField:
         """Return ``(h, h_x, h_y)`` for float arrays of one shape [m], [-], [-]."""
         raise NotImplementedError
 
+    def encoded(self) -> np.ndarray | None:
+        """This field as a row of a compiled terrain table (:mod:`ploughsim.laws.terrain`),
+        or None when it has no compiled form (the laws then take its heights and normals)."""
+        return None
+
     @property
     def length_scale(self) -> float:
         """Shortest horizontal distance over which the slope changes appreciably [m].

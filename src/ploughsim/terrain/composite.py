@@ -18,6 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ploughsim.laws.terrain import ROW_WIDTH, plane_row, terrain_point
 from ploughsim.terrain.base import HeightField, require
 
 #: Most samples :meth:`CompositeTerrain.maximum_slope` evaluates before asking for a
@@ -69,6 +70,11 @@ class CompositeTerrain(HeightField):
     water_depth: float = 0.0
     _scalars: tuple = field(init=False, repr=False)
     _last: list = field(init=False, repr=False)
+    #: The components encoded for the compiled laws (:mod:`ploughsim.laws.terrain`), one
+    #: row each (a level plane for a bed without components); no rows when a component
+    #: has no encoding.
+    table: np.ndarray = field(init=False, repr=False, compare=False)
+    _encodable: bool = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         components = tuple(self.components)
@@ -85,6 +91,14 @@ class CompositeTerrain(HeightField):
         # bound methods looked up once, not per call
         object.__setattr__(self, "_scalars", tuple(c._scalar for c in components))
         object.__setattr__(self, "_last", [math.nan, math.nan, (0.0, 0.0, 0.0)])
+        rows = [component.encoded() for component in components]
+        encodable = all(row is not None for row in rows)
+        if not encodable:
+            table = np.zeros((0, ROW_WIDTH))
+        else:  # a bed without components is the level plane z = 0
+            table = np.array(rows, dtype=float) if rows else plane_row(0.0, 0.0)[None, :]
+        object.__setattr__(self, "_encodable", encodable)
+        object.__setattr__(self, "table", table)
 
     @property
     def submerged(self) -> bool:
@@ -103,13 +117,16 @@ class CompositeTerrain(HeightField):
         last = self._last
         if x == last[0] and y == last[1]:
             return last[2]
-        height = slope_x = slope_y = 0.0
-        for evaluate in self._scalars:  # type: ignore[attr-defined]
-            value, along, across = evaluate(x, y)
-            height += value
-            slope_x += along
-            slope_y += across
-        result = (height, slope_x, slope_y)
+        if self._encodable:
+            result = terrain_point(self.table, x, y)
+        else:
+            height = slope_x = slope_y = 0.0
+            for evaluate in self._scalars:  # type: ignore[attr-defined]
+                value, along, across = evaluate(x, y)
+                height += value
+                slope_x += along
+                slope_y += across
+            result = (height, slope_x, slope_y)
         last[0], last[1], last[2] = x, y, result
         return result
 

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ploughsim.laws.terrain import component_point, plane_row
 from ploughsim.terrain.base import HeightField, finite, require
 
 
@@ -32,6 +33,7 @@ class Plane(HeightField):
     longitudinal_slope: float = 0.0
     transverse_slope: float = 0.0
     _tangents: tuple[float, float] = field(init=False, repr=False, compare=False)
+    _row: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("longitudinal_slope", "transverse_slope"):
@@ -43,10 +45,13 @@ class Plane(HeightField):
         # tan once here: the plane is evaluated at every contact in every Newton iteration
         tangents = (math.tan(self.longitudinal_slope), math.tan(self.transverse_slope))
         object.__setattr__(self, "_tangents", tangents)
+        object.__setattr__(self, "_row", plane_row(*tangents))
+
+    def encoded(self) -> np.ndarray:
+        return self._row
 
     def _scalar(self, x: float, y: float) -> tuple[float, float, float]:
-        along, across = self._tangents
-        return x * along + y * across, along, across
+        return component_point(self._row, x, y)
 
     def _array(self, x, y):
         along, across = self._tangents

@@ -58,6 +58,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ploughsim.laws.terrain import component_point, sandwave_along, sandwave_row, sandwave_window
 from ploughsim.terrain.base import Directional, HeightField, direction, finite, require
 
 _PI = math.pi
@@ -102,6 +103,7 @@ class SandwaveTrain(Directional, HeightField):
     _direction: tuple[float, float] = field(init=False, repr=False, compare=False)
     _constants: tuple[float, ...] = field(init=False, repr=False, compare=False)
     _bounded: bool = field(init=False, repr=False, compare=False)
+    _row: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         require(
@@ -150,6 +152,11 @@ class SandwaveTrain(Directional, HeightField):
             half * stoss_rate * inverse_wavelength,
         )
         object.__setattr__(self, "_constants", constants)
+        row = sandwave_row(self._direction, constants, self.start, self.end, self.taper_length)
+        object.__setattr__(self, "_row", row)
+
+    def encoded(self) -> np.ndarray:
+        return self._row
 
     @property
     def taper_length(self) -> float:
@@ -173,78 +180,14 @@ class SandwaveTrain(Directional, HeightField):
 
     # -- profile along s -----------------------------------------------------------------
     def _scalar(self, x: float, y: float) -> tuple[float, float, float]:
-        # Directional._scalar with _along inlined for the common unbounded train: this
-        # runs at every skid contact in every Newton iteration.
-        cosine, sine = self._direction
-        if self._bounded:
-            value, slope = self._along(x * cosine + y * sine)
-            return value, slope * cosine, slope * sine
-        (
-            inverse_wavelength,
-            phase_fraction,
-            lee,
-            half,
-            lee_rate,
-            stoss_rate,
-            lee_slope,
-            stoss_slope,
-        ) = self._constants
-        u = ((x * cosine + y * sine) * inverse_wavelength + phase_fraction) % 1.0
-        if u < lee:
-            angle = u * lee_rate
-            slope = -lee_slope * math.sin(angle)
-        else:
-            angle = _PI + (u - lee) * stoss_rate
-            slope = -stoss_slope * math.sin(angle)
-        return half * math.cos(angle), slope * cosine, slope * sine
+        return component_point(self._row, x, y)
 
     def _along(self, s: float) -> tuple[float, float]:
-        (
-            inverse_wavelength,
-            phase_fraction,
-            lee,
-            half,
-            lee_rate,
-            stoss_rate,
-            lee_slope,
-            stoss_slope,
-        ) = self._constants
-        u = (s * inverse_wavelength + phase_fraction) % 1.0
-        if u < lee:
-            angle = u * lee_rate
-            slope_factor = lee_slope
-        else:
-            angle = _PI + (u - lee) * stoss_rate
-            slope_factor = stoss_slope
-        value = half * math.cos(angle)
-        slope = -slope_factor * math.sin(angle)
-        if not self._bounded:
-            return value, slope
-        weight, weight_slope = self._window(s)
-        return weight * value, weight_slope * value + weight * slope
+        return sandwave_along(self._row, s)
 
     def _window(self, s: float) -> tuple[float, float]:
         """Half-cosine fade ``(w, dw/ds)``: 0 outside [start, end], 1 well inside."""
-        taper = self.taper_length
-        weight, weight_slope = 1.0, 0.0
-        if self.start is not None:
-            into = s - self.start
-            if into <= 0.0:
-                return 0.0, 0.0
-            if into < taper:
-                angle = _PI * into / taper
-                weight = 0.5 * (1.0 - math.cos(angle))
-                weight_slope = 0.5 * _PI / taper * math.sin(angle)
-        if self.end is not None:
-            before = self.end - s
-            if before <= 0.0:
-                return 0.0, 0.0
-            if before < taper:
-                angle = _PI * before / taper
-                fade = 0.5 * (1.0 - math.cos(angle))
-                fade_slope = -0.5 * _PI / taper * math.sin(angle)
-                weight, weight_slope = weight * fade, weight_slope * fade + weight * fade_slope
-        return weight, weight_slope
+        return sandwave_window(self._row, s)
 
     def _along_array(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         (

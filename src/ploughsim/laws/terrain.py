@@ -1,0 +1,131 @@
+r"""Compiled seabed height fields: planes and sandwave trains, summed, with their gradient.
+
+A terrain is encoded as a float table, one row per component, column 0 its kind:
+
+* :data:`PLANE`: ``tan(alpha_x), tan(alpha_y)``, :math:`h = x\tan\alpha_x + y\tan\alpha_y`
+  (:class:`ploughsim.terrain.planes.Plane`);
+* :data:`SANDWAVE`: the train's direction ``cos, sin`` and its eight precomputed constants,
+  then ``bounded, has_start, start, has_end, end, taper``: the phase-warped cosine of
+  :class:`ploughsim.terrain.sandwaves.SandwaveTrain` (equations and field ranges there),
+  with its half-cosine window :math:`w = (1 - \cos\pi t)/2` at bounded ends.
+
+Each function returns ``(h, h_x, h_y)`` [m, -, -]; the unit upward normal is
+:math:`(-h_x, -h_y, 1)/\sqrt{1 + h_x^2 + h_y^2}`. Terrain components without an encoding
+(features, gridded bathymetry) are evaluated by their Python classes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ploughsim.laws.compiled import compiled
+
+PLANE = 0.0
+SANDWAVE = 1.0
+#: Columns of a terrain table row.
+ROW_WIDTH = 18
+
+_PI = math.pi
+
+
+def plane_row(tangent_x: float, tangent_y: float) -> np.ndarray:
+    """Table row of a plane with slope tangents along x and y [-]."""
+    row = np.zeros(ROW_WIDTH)
+    row[0], row[1], row[2] = PLANE, tangent_x, tangent_y
+    return row
+
+
+def sandwave_row(
+    direction: tuple[float, float],
+    constants: tuple[float, ...],
+    start: float | None,
+    end: float | None,
+    taper: float,
+) -> np.ndarray:
+    """Table row of a sandwave train (the constants of ``SandwaveTrain._constants``)."""
+    row = np.zeros(ROW_WIDTH)
+    row[0], row[1], row[2] = SANDWAVE, direction[0], direction[1]
+    row[3:11] = constants
+    row[11] = 1.0 if (start is not None or end is not None) else 0.0
+    row[12], row[13] = (1.0, start) if start is not None else (0.0, 0.0)
+    row[14], row[15] = (1.0, end) if end is not None else (0.0, 0.0)
+    row[16] = taper
+    return row
+
+
+@compiled
+def sandwave_window(row, s):
+    """Half-cosine fade ``(w, dw/ds)`` of a bounded train at distance ``s`` [m]."""
+    taper = row[16]
+    weight, weight_slope = 1.0, 0.0
+    if row[12] > 0.0:
+        into = s - row[13]
+        if into <= 0.0:
+            return 0.0, 0.0
+        if into < taper:
+            angle = _PI * into / taper
+            weight = 0.5 * (1.0 - math.cos(angle))
+            weight_slope = 0.5 * _PI / taper * math.sin(angle)
+    if row[14] > 0.0:
+        before = row[15] - s
+        if before <= 0.0:
+            return 0.0, 0.0
+        if before < taper:
+            angle = _PI * before / taper
+            fade = 0.5 * (1.0 - math.cos(angle))
+            fade_slope = -0.5 * _PI / taper * math.sin(angle)
+            weight, weight_slope = weight * fade, weight_slope * fade + weight * fade_slope
+    return weight, weight_slope
+
+
+@compiled
+def sandwave_along(row, s):
+    """Height and slope ``(h, dh/ds)`` of a sandwave train at distance ``s`` along it."""
+    inverse_wavelength, phase_fraction, lee, half = row[3], row[4], row[5], row[6]
+    lee_rate, stoss_rate, lee_slope, stoss_slope = row[7], row[8], row[9], row[10]
+    u = (s * inverse_wavelength + phase_fraction) % 1.0
+    if u < lee:
+        angle = u * lee_rate
+        slope_factor = lee_slope
+    else:
+        angle = _PI + (u - lee) * stoss_rate
+        slope_factor = stoss_slope
+    value = half * math.cos(angle)
+    slope = -slope_factor * math.sin(angle)
+    if row[11] == 0.0:
+        return value, slope
+    weight, weight_slope = sandwave_window(row, s)
+    return weight * value, weight_slope * value + weight * slope
+
+
+@compiled
+def component_point(row, x, y):
+    """``(h, h_x, h_y)`` of one encoded component at world (x, y) [m]."""
+    if row[0] == PLANE:
+        return x * row[1] + y * row[2], row[1], row[2]
+    cosine, sine = row[1], row[2]
+    value, slope = sandwave_along(row, x * cosine + y * sine)
+    return value, slope * cosine, slope * sine
+
+
+@compiled
+def terrain_point(table, x, y):
+    """``(h, h_x, h_y)`` of the sum of the encoded components at world (x, y) [m]."""
+    height = slope_x = slope_y = 0.0
+    for index in range(table.shape[0]):
+        value, along, across = component_point(table[index], x, y)
+        height += value
+        slope_x += along
+        slope_y += across
+    return height, slope_x, slope_y
+
+
+@compiled
+def terrain_points(table, xs, ys, heights, slopes_x, slopes_y):
+    """:func:`terrain_point` at every (xs[i], ys[i]), written into the output arrays."""
+    for index in range(xs.shape[0]):
+        heights[index], slopes_x[index], slopes_y[index] = terrain_point(
+            table, xs[index], ys[index]
+        )
