@@ -224,3 +224,12 @@ def test_share_force_default_line_of_action():
     assert height == pytest.approx(0.3) and along == pytest.approx(-0.3 / math.tan(0.5236))
     assert ty == pytest.approx(height * fx - along * fz, rel=1e-12)
     assert power == pytest.approx(fx * 0.2, rel=RELATIVE)
+
+
+def test_rotation_from_xyz_angles_is_the_product_of_elementary_rotations():
+    from ploughsim.laws.kinematics import rotation_from_xyz_angles_law
+    from ploughsim.model.rotations import rotation_x, rotation_y, rotation_z
+
+    angles = (0.3, -1.1, 2.5)
+    expected = rotation_x(angles[0]) @ rotation_y(angles[1]) @ rotation_z(angles[2])
+    assert rotation_from_xyz_angles_law(*angles) == pytest.approx(expected, abs=1e-15)

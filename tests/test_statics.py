@@ -169,6 +169,11 @@ def test_settled_time_domain_matches_hand_statics(statics):
     _, steady, (tension, normal, thrust, on_arm, _), results = statics
     assert results.completed
     settled = results.data.isel(time=slice(-200, None)).mean("time")
+    assert_settled_matches_hand_statics(settled, tension, normal, thrust, on_arm)
+
+
+def assert_settled_matches_hand_statics(settled, tension, normal, thrust, on_arm):
+    """Settled mean loads against the closed form within 1 % (tow, skid, cylinder, joint)."""
     assert float(settled.tow_force) == pytest.approx(tension, rel=0.01)
     assert float(settled.skid_normal_force.sel(skid="port")) == pytest.approx(normal, rel=0.01)
     assert float(settled.depth_cylinder_force.sel(skid="port")) == pytest.approx(thrust, rel=0.01)

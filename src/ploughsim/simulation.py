@@ -142,6 +142,7 @@ def simulate(
         model.solver.duration,
         model.solver.spectral_radius,
         model.solver.newton_absolute_tolerance,
+        model.solver.hinges,
     )
     tip = steady.coordinates[:3]
     # behind the start the trench continues the steady state's floor (steady_floor)

@@ -127,6 +127,7 @@ def build_plough_model(scenario: Scenario) -> PloughModel:
             deck.solver.spectral_radius,
             deck.solver.newton_absolute_tolerance,
             record_interval(deck),
+            deck.solver.hinges,
         ),
     )
     check_reachable(model)

@@ -583,6 +583,12 @@ class Solver(Section):
         default=100.0, description="Newton residual tolerance [N]"
     )
     record_every: int = Field(default=1, ge=1, description="record one step in every N")
+    hinges: Literal["revolute", "bushing"] = Field(
+        default="revolute",
+        description="the mechanism's hinges: 'revolute' joints (exact, the reference) or "
+        "'bushing' (stiff spring-dampers, 0.1 mm per MN: fewer Newton iterations on "
+        "rough beds)",
+    )
 
 
 class Output(Section):

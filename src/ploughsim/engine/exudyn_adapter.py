@@ -49,6 +49,17 @@ _HINGE_AXIS = rotation_x(-np.pi / 2.0)
 # so the warning says nothing a user can act on.
 exudyn.solver.solverCheckMemoryAllocationsThreshold = float("inf")  # its only switch
 
+#: Translational stiffness of a bushing hinge [N/m]: 0.1 mm at 1 MN, below every position
+#: tolerance of the outputs. With a body of 10 t its mode is at about 160 Hz, above what a
+#: 10-20 ms step resolves, and the implicit integrator's numerical damping (spectral radius
+#: below 1) removes it instead of the step having to follow it.
+BUSHING_STIFFNESS = 1e10
+#: Rotational stiffness of a bushing about the axes across the hinge [N m/rad]: 10 urad
+#: at 1 MN m.
+BUSHING_ROTATIONAL_STIFFNESS = 1e11
+#: Damping of a bushing as a fraction of critical with a 10 t body [-].
+BUSHING_DAMPING_RATIO = 0.1
+
 
 @dataclass(frozen=True)
 class EngineSettings:
@@ -58,6 +69,9 @@ class EngineSettings:
     duration: float
     spectral_radius: float
     newton_absolute_tolerance: float
+    #: "revolute": joints with Lagrange multipliers (the reference); "bushing": stiff
+    #: six-axis spring-dampers free about the hinge axis (:data:`BUSHING_STIFFNESS`)
+    hinges: str = "revolute"
 
     def as_json(self) -> str:
         return json.dumps(
@@ -69,7 +83,12 @@ class EngineSettings:
                 "spectral_radius": self.spectral_radius,
                 "newton_absolute_tolerance_N": self.newton_absolute_tolerance,
                 "modified_newton": True,
-                "hinges": "revolute joints (Lagrange multipliers)",
+                "hinges": (
+                    "revolute joints (Lagrange multipliers)"
+                    if self.hinges == "revolute"
+                    else "bushings: stiff spring-dampers free about the hinge axis"
+                    f" ({BUSHING_STIFFNESS:g} N/m, {BUSHING_ROTATIONAL_STIFFNESS:g} N m/rad)"
+                ),
                 "skid_shoes": "on revolute pins with penalty pitch stops, or rigid joints",
             }
         )
@@ -229,21 +248,15 @@ class ExudynPlough:
                 )
             )
 
-        mbs.AddObject(
-            ObjectJointRevoluteZ(
-                markerNumbers=[rigid_marker(body, geometry.pivot), rigid_marker(frame, [0, 0, 0])]
-            )
-        )
+        self.add_hinge([rigid_marker(body, geometry.pivot), rigid_marker(frame, [0, 0, 0])])
         self.hinges, self.depth_cylinders = [], []
         for side, arm in enumerate((arm_port, arm_starboard)):
             self.hinges.append(
-                mbs.AddObject(
-                    ObjectJointRevoluteZ(
-                        markerNumbers=[
-                            rigid_marker(frame, geometry.hinges[side], _HINGE_AXIS),
-                            rigid_marker(arm, [0, 0, 0], _HINGE_AXIS),
-                        ],
-                    )
+                self.add_hinge(
+                    [
+                        rigid_marker(frame, geometry.hinges[side], _HINGE_AXIS),
+                        rigid_marker(arm, [0, 0, 0], _HINGE_AXIS),
+                    ]
                 )
             )
             self.depth_cylinders.append(
@@ -270,6 +283,33 @@ class ExudynPlough:
 
         self.add_loads(start, floor)
         mbs.Assemble()
+
+    def add_hinge(self, markers: list[int]) -> int:
+        """A hinge about the markers' common z axis: a revolute joint, or a stiff bushing.
+
+        Both give the force of the hinge as ``ForceLocal`` in the first marker's frame.
+        A bushing (``settings.hinges == "bushing"``) is a rigid-body spring-damper with
+        :data:`BUSHING_STIFFNESS` along all three axes and
+        :data:`BUSHING_ROTATIONAL_STIFFNESS` about x and y, free about z; it has no
+        algebraic constraint, so Newton converges in fewer iterations where contacts
+        switch (sandwaves), at the cost of a 0.1 mm-per-MN compliance.
+        """
+        if self.settings.hinges == "revolute":
+            return self.mbs.AddObject(ObjectJointRevoluteZ(markerNumbers=markers))
+        if self.settings.hinges != "bushing":
+            raise ValueError(
+                f"hinges must be 'revolute' or 'bushing', got {self.settings.hinges!r}"
+            )
+        mass = 1e4  # the 10 t of the constants' notes [kg]
+        damping = 2.0 * BUSHING_DAMPING_RATIO * np.sqrt(BUSHING_STIFFNESS * mass)
+        rotational_damping = damping * BUSHING_ROTATIONAL_STIFFNESS / BUSHING_STIFFNESS
+        stiffness = np.diag([BUSHING_STIFFNESS] * 3 + [BUSHING_ROTATIONAL_STIFFNESS] * 2 + [0.0])
+        dampers = np.diag([damping] * 3 + [rotational_damping] * 2 + [0.0])
+        return self.mbs.AddObject(
+            ObjectConnectorRigidBodySpringDamper(
+                markerNumbers=markers, stiffness=stiffness, damping=dampers
+            )
+        )
 
     def rigid_marker(self, owner: int, local, rotation=None) -> int:
         """A rigid marker on body ``owner`` at ``local`` [m], turned by ``rotation``."""
@@ -356,7 +396,7 @@ class ExudynPlough:
             return mbs.AddObject(
                 ObjectJointGeneric(markerNumbers=markers, constrainedAxes=[1, 1, 1, 1, 1, 1])
             )
-        joint = mbs.AddObject(ObjectJointRevoluteZ(markerNumbers=markers))
+        joint = self.add_hinge(markers)
 
         def stop_torque(mbs, t, item, rotation, angular_velocity, *unused):
             # Exudyn's torsional spring torque is the restoring k * rotation convention:

@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from ploughsim.laws.kinematics import rotation_from_xyz_angles_law
+
 
 def rotation_x(angle: float) -> np.ndarray:
     """Rotation about x by ``angle`` [rad] (right hand)."""
@@ -46,7 +48,7 @@ def attitude_from_rotation(rotation: np.ndarray) -> tuple[float, float, float]:
 
 def rotation_from_xyz_angles(angles) -> np.ndarray:
     """R = Rx(a0) Ry(a1) Rz(a2) from the engine's Tait-Bryan angles [rad]."""
-    return rotation_x(angles[0]) @ rotation_y(angles[1]) @ rotation_z(angles[2])
+    return rotation_from_xyz_angles_law(float(angles[0]), float(angles[1]), float(angles[2]))
 
 
 def small_rotation_vector(rotation_change: np.ndarray) -> np.ndarray:

@@ -45,3 +45,4 @@ class SolverSettings:
     spectral_radius: float  # generalised-alpha rho_infinity [-]
     newton_absolute_tolerance: float  # [N]
     record_interval: int  # steps between two kept rows of output
+    hinges: str = "revolute"  # "revolute" joints or stiff "bushing" spring-dampers
