@@ -233,3 +233,56 @@ def test_rotation_from_xyz_angles_is_the_product_of_elementary_rotations():
     angles = (0.3, -1.1, 2.5)
     expected = rotation_x(angles[0]) @ rotation_y(angles[1]) @ rotation_z(angles[2])
     assert rotation_from_xyz_angles_law(*angles) == pytest.approx(expected, abs=1e-15)
+
+
+def test_two_pin_cylinder_pushes_the_pins_apart_along_the_chord():
+    from ploughsim.laws.mechanism import two_pin_cylinder
+
+    # body 0 at the origin, body 1 at (3, 0, 4) turned 90 deg about z; pins at the
+    # reference points: chord 5 m along (0.6, 0, 0.8), closing at 0.1 m/s
+    positions = np.array([[0.0, 0, 0], [3.0, 0, 4]])
+    rotations = np.array([np.eye(3), [[0.0, -1, 0], [1, 0, 0], [0, 0, 1]]])
+    velocities = np.array([[0.0, 0, 0], [-0.06, 0, -0.08]])
+    force, torque = np.zeros((2, 3)), np.zeros((2, 3))
+    thrust, length, rate = two_pin_cylinder(
+        positions,
+        rotations,
+        velocities,
+        np.zeros((2, 3)),
+        0,
+        np.zeros(3),
+        1,
+        np.zeros(3),
+        1e6,
+        1e5,
+        4.9,
+        force,
+        torque,
+    )
+    assert length == pytest.approx(5.0, rel=RELATIVE)
+    assert rate == pytest.approx(-0.1, rel=1e-12)
+    assert thrust == pytest.approx(-1e6 * 0.1 + 1e5 * 0.1, rel=1e-12)
+    assert force[1] == pytest.approx(thrust * np.array([0.6, 0, 0.8]), rel=1e-12)
+    assert force[0] == pytest.approx(-force[1], rel=RELATIVE)
+    assert np.abs(torque).max() == 0.0  # the pins are the reference points
+
+
+def test_mechanical_energy_of_a_spinning_offset_body():
+    from ploughsim.laws.mechanism import mechanical_energy_law
+
+    # CG 1 m along local x, body turned 90 deg about z (CG at world +y), spinning at
+    # 2 rad/s about z with its reference point at rest: v_G = 2 m/s
+    rotation = np.array([[[0.0, -1, 0], [1, 0, 0], [0, 0, 1]]])
+    inertia = np.array([np.diag([10.0, 20.0, 30.0])])
+    potential, kinetic = mechanical_energy_law(
+        np.array([[0.0, 0, 5]]),
+        rotation,
+        np.zeros((1, 3)),
+        np.array([[0.0, 0, 2]]),
+        np.array([[1.0, 0, 0]]),
+        np.array([100.0]),
+        np.array([50.0]),
+        inertia,
+    )
+    assert potential == pytest.approx(100.0 * 5.0, rel=RELATIVE)
+    assert kinetic == pytest.approx(0.5 * 50.0 * 4.0 + 0.5 * 30.0 * 4.0, rel=RELATIVE)

@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ploughsim.laws.mechanism import mechanical_energy_law
 from ploughsim.model.geometry import Configuration
-from ploughsim.model.loads import BodyMotion
+from ploughsim.model.loads import BodyMotion, StackedState, body_constants
 from ploughsim.model.towline import ElasticTowline
 
 
@@ -79,13 +80,15 @@ def mechanical_energies(
     geometry, configuration: Configuration, motions: list[BodyMotion]
 ) -> tuple[float, float]:
     """Potential energy of the submerged weights and kinetic energy of the bodies [J]."""
-    potential = kinetic = 0.0
-    for pose, motion, data in zip(configuration.poses, motions, geometry.bodies, strict=True):
-        lever = pose.rotation @ data.centre_of_gravity
-        potential += data.submerged_weight * (pose.position[2] + lever[2])
-        velocity = motion.of_point(lever)
-        omega_local = pose.rotation.T @ motion.angular_velocity
-        kinetic += (
-            0.5 * data.mass * velocity @ velocity + 0.5 * omega_local @ data.inertia @ omega_local
-        )
-    return potential, kinetic
+    state = StackedState.of(configuration.poses, motions)
+    constants = body_constants(geometry)
+    return mechanical_energy_law(
+        state.positions,
+        state.rotations,
+        state.velocities,
+        state.angular_velocities,
+        constants.centres_of_gravity,
+        constants.submerged_weights,
+        constants.masses,
+        constants.inertias,
+    )

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from ploughsim.laws.mechanism import servo_cylinder_law
 from ploughsim.model.body_loads import HeelAndShare, ShoeContact
 from ploughsim.model.geometry import (
     MechanismGeometry,
@@ -43,7 +44,9 @@ class Cylinder:
     damping: float
 
     def thrust(self, length: float, rate: float, commanded_length: float) -> float:
-        return -self.stiffness * (length - commanded_length) - self.damping * rate
+        return servo_cylinder_law(
+            float(length), float(rate), float(commanded_length), self.stiffness, self.damping
+        )
 
 
 @dataclass(frozen=True)

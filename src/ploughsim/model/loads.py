@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ploughsim.laws.mechanism import apply_weights, two_pin_cylinder
 from ploughsim.model.assembly import PloughModel
 from ploughsim.model.body_loads import BodyLoad
 from ploughsim.model.geometry import Configuration, Pose, shoe_pitch
@@ -49,27 +50,73 @@ class LoadSet:
         self.torque[body] += cross(point - pose.position, force)
 
 
-def _pin_force(
-    loads: LoadSet,
-    poses: list[Pose],
-    motions: list[BodyMotion],
-    first: tuple[int, np.ndarray],
-    second: tuple[int, np.ndarray],
-    thrust_law: Callable[[float, float], float],
-) -> tuple[float, float, float]:
-    """Apply a two-pin actuator's force; returns (thrust, length, rate)."""
+@dataclass(frozen=True)
+class StackedState:
+    """The bodies' state as stacked arrays for the compiled laws (body order)."""
+
+    positions: np.ndarray  # (b, 3) [m]
+    rotations: np.ndarray  # (b, 3, 3) body to world
+    velocities: np.ndarray  # (b, 3) of the reference points [m/s]
+    angular_velocities: np.ndarray  # (b, 3) [rad/s]
+
+    @classmethod
+    def of(cls, poses, motions: list[BodyMotion]) -> StackedState:
+        return cls(
+            np.array([pose.position for pose in poses], dtype=float),
+            np.array([pose.rotation for pose in poses], dtype=float),
+            np.array([motion.velocity for motion in motions], dtype=float),
+            np.array([motion.angular_velocity for motion in motions], dtype=float),
+        )
+
+
+@dataclass(frozen=True)
+class BodyConstants:
+    """Mass properties of the bodies stacked for the compiled laws (body order)."""
+
+    centres_of_gravity: np.ndarray  # (b, 3) local [m]
+    submerged_weights: np.ndarray  # (b,) [N]
+    masses: np.ndarray  # (b,) [kg]
+    inertias: np.ndarray  # (b, 3, 3) about the CG, local [kg m2]
+
+
+#: Stacked constants by geometry, built once per model (geometries are frozen); the
+#: geometry is kept with them so its id cannot be reused while the entry lives.
+_CONSTANTS: dict[int, tuple[object, BodyConstants]] = {}
+
+
+def body_constants(geometry) -> BodyConstants:
+    """The bodies' mass properties of ``geometry`` as stacked arrays."""
+    entry = _CONSTANTS.get(id(geometry))
+    if entry is None or entry[0] is not geometry:
+        bodies = geometry.bodies
+        constants = BodyConstants(
+            np.array([data.centre_of_gravity for data in bodies], dtype=float),
+            np.array([data.submerged_weight for data in bodies], dtype=float),
+            np.array([data.mass for data in bodies], dtype=float),
+            np.array([data.inertia for data in bodies], dtype=float),
+        )
+        entry = _CONSTANTS[id(geometry)] = (geometry, constants)
+    return entry[1]
+
+
+def _cylinder(loads: LoadSet, state: StackedState, first, second, cylinder, command):
+    """Apply a two-pin servo cylinder's force; returns (thrust, length, rate)."""
     (body_a, local_a), (body_b, local_b) = first, second
-    arm_a = poses[body_a].rotation @ local_a
-    arm_b = poses[body_b].rotation @ local_b
-    point_a, point_b = poses[body_a].position + arm_a, poses[body_b].position + arm_b
-    chord = point_b - point_a
-    length = float(norm(chord))
-    unit = chord / length
-    rate = float(np.dot(unit, motions[body_b].of_point(arm_b) - motions[body_a].of_point(arm_a)))
-    thrust = thrust_law(length, rate)
-    loads.add(body_a, poses[body_a], point_a, -thrust * unit)
-    loads.add(body_b, poses[body_b], point_b, thrust * unit)
-    return thrust, length, rate
+    return two_pin_cylinder(
+        state.positions,
+        state.rotations,
+        state.velocities,
+        state.angular_velocities,
+        body_a,
+        np.asarray(local_a, dtype=float),
+        body_b,
+        np.asarray(local_b, dtype=float),
+        cylinder.stiffness,
+        cylinder.damping,
+        float(command),
+        loads.force,
+        loads.torque,
+    )
 
 
 def evaluate_loads(
@@ -107,11 +154,16 @@ def evaluate_loads(
     parts = loads.parts
     friction_power = damping_power = elastic_energy = 0.0
 
-    for body, data in enumerate(geometry.bodies):
-        pose = poses[body]
-        loads.add(
-            body, pose, pose.point(data.centre_of_gravity), np.array([0, 0, -data.submerged_weight])
-        )
+    state = StackedState.of(poses, motions)
+    constants = body_constants(geometry)
+    apply_weights(
+        state.positions,
+        state.rotations,
+        constants.centres_of_gravity,
+        constants.submerged_weights,
+        loads.force,
+        loads.torque,
+    )
 
     for side, (arm, shoe_body) in enumerate(zip(ARMS, SHOES, strict=True)):
         shoe = element_load(
@@ -183,13 +235,13 @@ def evaluate_loads(
     cylinder = model.depth_cylinder
     for side, arm in enumerate(ARMS):
         command = depth_cylinder_commands[side]
-        thrust, length, rate = _pin_force(
+        thrust, length, rate = _cylinder(
             loads,
-            poses,
-            motions,
+            state,
             (FRAME, geometry.depth_cylinder_frame_pins[side]),
             (arm, geometry.depth_cylinder_arm_pins[side]),
-            lambda length, rate, command=command: cylinder.thrust(length, rate, command),
+            cylinder,
+            command,
         )
         parts.setdefault("depth_cylinder_force", []).append(thrust)
         parts.setdefault("depth_cylinder_length", []).append(length)
@@ -200,13 +252,13 @@ def evaluate_loads(
     if steering_cylinder_commands is None:
         steering_cylinder_commands = model.steering_cylinder_commanded_lengths()
     for side, command in enumerate(steering_cylinder_commands):
-        thrust, length, rate = _pin_force(
+        thrust, length, rate = _cylinder(
             loads,
-            poses,
-            motions,
+            state,
             (BODY, geometry.steering_cylinder_body_pins[side]),
             (FRAME, geometry.steering_cylinder_frame_pins[side]),
-            lambda length, rate, command=command: steering.thrust(length, rate, command),
+            steering,
+            command,
         )
         parts.setdefault("steering_cylinder_force", []).append(thrust)
         parts.setdefault("steering_cylinder_length", []).append(length)
