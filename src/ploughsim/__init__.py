@@ -8,11 +8,37 @@ Public API::
     results.data                                   # xarray.Dataset
 """
 
-from ploughsim.deck.loader import DeckError, Scenario, load_scenario
-from ploughsim.results import Results
-from ploughsim.simulation import simulate
-from ploughsim.steady import SteadyState, SteadyStateError, steady_state
+from importlib import import_module
+
 from ploughsim.version import __version__
+
+#: Where each public name lives. They are imported on first use (PEP 562), so that
+#: ``import ploughsim`` (and every command-line call, ``--version`` and ``schema`` among
+#: them) does not load the multibody engine, MoorPy, scipy.optimize or Dask until asked.
+_PUBLIC = {
+    "DeckError": "ploughsim.deck.loader",
+    "Scenario": "ploughsim.deck.loader",
+    "load_scenario": "ploughsim.deck.loader",
+    "Results": "ploughsim.results",
+    "simulate": "ploughsim.simulation",
+    "SteadyState": "ploughsim.steady",
+    "SteadyStateError": "ploughsim.steady",
+    "steady_state": "ploughsim.steady",
+}
+
+
+def __getattr__(name: str):
+    module = _PUBLIC.get(name)
+    if module is None:
+        raise AttributeError(f"module 'ploughsim' has no attribute {name!r}")
+    value = getattr(import_module(module), name)
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_PUBLIC])
+
 
 __all__ = [
     "DeckError",

@@ -283,7 +283,10 @@ def _schema(arguments) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``ploughsim`` command."""
+    from ploughsim.version import __version__
+
     parser = argparse.ArgumentParser(prog="ploughsim", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"ploughsim {__version__}")
     commands = parser.add_subparsers(dest="command", required=True)
     run = commands.add_parser("run", help="run a scenario deck and write results")
     run.add_argument("deck")

@@ -75,7 +75,6 @@ import tempfile
 from collections.abc import Iterator
 
 import numpy as np
-from moorpy.Catenary import catenary
 from numpy.typing import ArrayLike
 
 from ploughsim.model.dynamic_towline import SeafloorGrid, Vector, default_internal_step
@@ -332,6 +331,8 @@ class DynamicTowline:
             raise ValueError("need the vessel end above the bridle and horizontally apart")
         # MoorPy's CB < 0 is the (negative) height of end A above the seabed: no contact there.
         seabed = -float(bridle[2]) if bridle[2] > 1e-6 else self.seabed_friction_coefficient
+        from moorpy.Catenary import catenary  # on first use: a run without a line needs none
+
         fax, faz, fbx, fbz, info = catenary(
             horizontal, float(chord[2]), self.unstretched_length, self.axial_stiffness,
             self.submerged_weight_per_length, CB=seabed, nNodes=self.segments + 1, plots=1,

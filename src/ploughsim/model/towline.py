@@ -20,7 +20,6 @@ from itertools import pairwise
 from typing import Protocol, runtime_checkable
 
 import numpy as np
-from moorpy.Catenary import catenary
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import PchipInterpolator
 
@@ -314,6 +313,10 @@ class CatenaryTowline(_PlanarForces):
                 f"need the vessel end at or above the bridle: horizontal span "
                 f"{horizontal_span} m, vertical span {vertical_span} m"
             )
+        # imported on first use: MoorPy (and the matplotlib it loads, 0.5-1 s) is needed
+        # only by catenary lines, not by every run and command that imports this module
+        from moorpy.Catenary import catenary
+
         return catenary(
             horizontal_span,
             vertical_span,
