@@ -1,13 +1,23 @@
-"""Speed of the flat-seabed example: simulated seconds per wall second, and the ratio of
-the full model's wall time to the bare Exudyn system (same bodies, joints, cylinders and
-steps; linear springs at the contact points and constant loads instead of the force
-laws, :mod:`bare_engine`), both measured in this one run.
+"""Real-time factors of the Exudyn path on flat sand and on sandwaves, with and without the
+levers (bushing hinges, a 20 ms step), against the bare engine's floor, all in one run.
+
+The scenarios are the examples' (three contact points per shoe, pivoting shoes, the
+steering frame, the heel on the cut trench, an elastic towline); the sandwave case has its
+40 m x 1 m train from x = 6 m, so the skids meet waves from the start. Each case is timed
+for wall and process CPU time (the CPU time is steadier when other jobs share the cores;
+the load average is printed before and after). The bare engine
+(:mod:`bare_engine`) has the same bodies, joints, cylinders and steps with engine-native
+springs for the contacts and constant loads: timed with no Python between steps, it is the
+floor the Exudyn path cannot go below; timed with the per-step state read, it shows the
+cost of reading the state alone. No compiled plough engine exists yet (issue 13, item 2),
+so no compiled-engine factor is reported.
 
     .venv/bin/python benchmarks/speed.py [simulated_seconds]
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 
@@ -17,39 +27,68 @@ import ploughsim
 from ploughsim.build import build_plough_model
 from ploughsim.engine.exudyn_adapter import EngineSettings
 
+SANDWAVES = [{"wavelength": 40.0, "height": 1.0, "asymmetry": 0.6, "start": 6.0, "taper": 10.0}]
+CASES = {
+    "flat sand": ("examples/flat_sand.toml", {}),
+    "sandwaves": ("examples/sandwaves.toml", {"seabed.sandwaves": SANDWAVES}),
+}
+#: (label, hinges, time step [s]): the reference settings, then the levers.
+SETTINGS = (
+    ("revolute, 10 ms", "revolute", 0.01),
+    ("revolute, 20 ms", "revolute", 0.02),
+    ("bushing, 10 ms", "bushing", 0.01),
+    ("bushing, 20 ms", "bushing", 0.02),
+)
 
-def main(duration: float = 30.0) -> None:
-    scenario = ploughsim.load_scenario("examples/flat_sand.toml").with_changes(
-        {"solver.duration": duration}
-    )
-    deck = scenario.deck
 
-    start = time.perf_counter()
-    full = ploughsim.simulate(scenario)
-    full_wall = time.perf_counter() - start
+def timed(function) -> tuple[float, float, object]:
+    """Wall and process CPU time of ``function()`` [s], and its value."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    value = function()
+    return time.perf_counter() - wall, time.process_time() - cpu, value
 
-    model = build_plough_model(scenario)
-    steady = ploughsim.steady_state(scenario, model)
-    settings = EngineSettings(deck.solver.time_step, duration, deck.solver.spectral_radius, 100.0)
-    bare = BareExudynPlough(model, steady, settings)
-    start = time.perf_counter()
-    bare.run(lambda state: True)
-    bare_wall = time.perf_counter() - start
 
-    reference = ploughsim.simulate(
-        scenario.with_changes({"solver.time_step": 0.002, "solver.duration": min(duration, 10.0)})
-    )
-    tow = float(full.data.tow_force.isel(time=slice(-100, None)).mean())
-    tow_reference = float(reference.data.tow_force.isel(time=slice(-100, None)).mean())
-    print(f"simulated {duration:g} s at a {deck.solver.time_step * 1e3:g} ms step")
-    print(f"full model: {full_wall:.2f} s wall, {duration / full_wall:.1f} x real time")
-    print(f"bare engine: {bare_wall:.2f} s wall, {duration / bare_wall:.1f} x real time")
-    print(f"full / bare wall-time ratio: {full_wall / bare_wall:.2f}")
+def load() -> str:
+    one, five, _ = os.getloadavg()
+    return f"load average {one:.2f} (1 min), {five:.2f} (5 min) on {os.cpu_count()} cores"
+
+
+def main(duration: float = 60.0) -> None:
+    print(f"simulated {duration:g} s per case; {load()}")
     print(
-        f"steady tow force {tow / 1e3:.2f} kN vs 2 ms reference {tow_reference / 1e3:.2f} kN "
-        f"({(tow / tow_reference - 1) * 100:+.3f} %)"
+        f"{'case':<11}{'settings':<18}{'path':<22}{'wall':>8}{'x real':>9}{'cpu':>8}{'x real':>9}"
     )
+    for case, (deck, changes) in CASES.items():
+        base = ploughsim.load_scenario(deck).with_changes({**changes, "solver.duration": duration})
+        ploughsim.simulate(base.with_changes({"solver.duration": 0.1}))  # caches warm
+        model = build_plough_model(base)
+        steady = ploughsim.steady_state(base, model)
+        reference_tow = None
+        for label, hinges, step in SETTINGS:
+            scenario = base.with_changes({"solver.hinges": hinges, "solver.time_step": step})
+            wall, cpu, results = timed(lambda scenario=scenario: ploughsim.simulate(scenario))
+            data = results.data
+            tow = float(data.tow_force.isel(time=slice(data.sizes["time"] // 2, None)).mean())
+            reference_tow = reference_tow or tow
+            rows = [("Exudyn path", wall, cpu)]
+            settings = EngineSettings(
+                step, duration, base.deck.solver.spectral_radius, 100.0, hinges
+            )
+            for path, on_step in (("bare, state read", lambda state: True), ("bare floor", None)):
+                bare = BareExudynPlough(model, steady, settings)
+                bare_wall, bare_cpu, _ = timed(lambda bare=bare, on_step=on_step: bare.run(on_step))
+                rows.append((path, bare_wall, bare_cpu))
+            for path, wall_time, cpu_time in rows:
+                print(
+                    f"{case:<11}{label:<18}{path:<22}{wall_time:>7.2f}s{duration / wall_time:>9.1f}"
+                    f"{cpu_time:>7.2f}s{duration / cpu_time:>9.1f}"
+                )
+            print(
+                f"{'':<29}mean tow force (second half) {tow / 1e3:.3f} kN, "
+                f"{(tow / reference_tow - 1) * 100:+.4f} % of the reference settings"
+            )
+    print(load())
 
 
 if __name__ == "__main__":
-    main(float(sys.argv[1]) if len(sys.argv) > 1 else 30.0)
+    main(float(sys.argv[1]) if len(sys.argv) > 1 else 60.0)

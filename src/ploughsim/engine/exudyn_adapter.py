@@ -465,11 +465,12 @@ class ExudynPlough:
         )
         return EngineState(time, configuration, motions, hinge_world, pin_world)
 
-    def run(self, on_step: Callable[[EngineState], bool]) -> str | None:
+    def run(self, on_step: Callable[[EngineState], bool] | None) -> str | None:
         """Integrate to the end time, calling ``on_step`` before every step.
 
-        ``on_step`` returns False to stop the run early. Returns None when the run
-        completed or was stopped by ``on_step``, or the engine's failure message.
+        ``on_step`` returns False to stop the run early; None runs no Python between
+        steps at all (the engine's own floor, benchmarks/speed.py). Returns None when the
+        run completed or was stopped by ``on_step``, or the engine's failure message.
         """
         settings = self.settings
         simulation = exu.SimulationSettings()
@@ -495,7 +496,8 @@ class ExudynPlough:
             # the vessel position at t - h matches the steady state exactly).
             return bool(on_step(self.state(t - settings.time_step)))
 
-        self.mbs.SetPreStepUserFunction(pre_step)
+        if on_step is not None:
+            self.mbs.SetPreStepUserFunction(pre_step)
         try:
             finished = self.mbs.SolveDynamic(simulation)
         except Exception as error:  # Exudyn raises RuntimeError/ValueError on solver failure
