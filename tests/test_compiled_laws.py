@@ -286,3 +286,22 @@ def test_mechanical_energy_of_a_spinning_offset_body():
     )
     assert potential == pytest.approx(100.0 * 5.0, rel=RELATIVE)
     assert kinetic == pytest.approx(0.5 * 50.0 * 4.0 + 0.5 * 30.0 * 4.0, rel=RELATIVE)
+
+
+def test_trench_floor_interpolates_the_cut_and_tilts_across():
+    from ploughsim.laws.trench import trench_floor_law
+
+    xs = np.array([0.0, 1.0, 3.0, 0.0])  # the last entry is unused capacity
+    zs = np.array([-2.0, -2.2, -1.8, 0.0])
+    ys = np.array([0.0, 0.1, 0.3, 0.0])
+    cross = np.array([0.0, 0.02, 0.04, 0.0])
+    # 1.5 m: a quarter of the way from the second to the third station
+    height = -2.2 + 0.25 * 0.4
+    centre, tilt = 0.1 + 0.25 * 0.2, 0.02 + 0.25 * 0.02
+    assert trench_floor_law(xs, zs, ys, cross, 3, 0.1, 1.5, 0.0, False) == pytest.approx(height)
+    assert trench_floor_law(xs, zs, ys, cross, 3, 0.1, 1.5, 2.0, True) == pytest.approx(
+        height + tilt * (2.0 - centre)
+    )
+    # behind the start at the steady slope, ahead of the last station held level
+    assert trench_floor_law(xs, zs, ys, cross, 3, 0.1, -2.0, 0.0, False) == pytest.approx(-2.2)
+    assert trench_floor_law(xs, zs, ys, cross, 3, 0.1, 7.0, 0.3, True) == pytest.approx(-1.8)

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ploughsim.laws.trench import trench_floor_law
+
 #: Length of cut trench kept in memory behind the share tip [m]. The heel bears a few
 #: metres behind the tip and nothing else touches the floor, so older stations are only
 #: output: the results stream stores them chunk by chunk (:mod:`ploughsim.output.stream`)
@@ -126,29 +128,17 @@ class TrenchProfile:
         continues at :attr:`slope` from the oldest station kept; ahead of the last record
         it is held level (the tip has not cut it yet).
         """
-        last = self._count - 1
-        xs = self._x
-        if x < xs[0]:
-            height = self._z[0] + self.slope * (x - xs[0])
-            index, weight = 0, 0.0
-        else:
-            # one bracket for the three recorded columns (the heel asks several times a step)
-            index = min(int(np.searchsorted(xs[: last + 1], x, side="right")) - 1, last)
-            weight = 0.0
-            if index < last:
-                weight = (x - xs[index]) / (xs[index + 1] - xs[index])
-            height = self._between(self._z, index, weight)
-        if y is None:
-            return float(height)
-        centre = self._between(self._y, index, weight)
-        cross = self._between(self._cross, index, weight)
-        return float(height + cross * (y - centre))
-
-    @staticmethod
-    def _between(column: np.ndarray, index: int, weight: float) -> float:
-        if weight == 0.0:
-            return float(column[index])
-        return float(column[index] + weight * (column[index + 1] - column[index]))
+        return trench_floor_law(
+            self._x,
+            self._z,
+            self._y,
+            self._cross,
+            self._count,
+            self.slope,
+            float(x),
+            0.0 if y is None else float(y),
+            y is not None,
+        )
 
     @property
     def start_x(self) -> float:
