@@ -305,3 +305,27 @@ def test_trench_floor_interpolates_the_cut_and_tilts_across():
     # behind the start at the steady slope, ahead of the last station held level
     assert trench_floor_law(xs, zs, ys, cross, 3, 0.1, -2.0, 0.0, False) == pytest.approx(-2.2)
     assert trench_floor_law(xs, zs, ys, cross, 3, 0.1, 7.0, 0.3, True) == pytest.approx(-1.8)
+
+
+def test_step_ridge_and_trough_against_closed_forms():
+    from ploughsim.terrain.features import Ridge, Step, Trough
+
+    step = Step(position=10.0, step_height=0.8, width=4.0)
+    ridge = Ridge(position=0.0, ridge_height=0.5, width=2.0, heading=0.3)
+    trough = Trough(position=-5.0, trough_depth=0.4, width=3.0)
+    # quarter-way up the step ramp: (H/2)(1 + sin(pi (s - p)/w)) at s - p = -1 m
+    assert terrain_point(step.encoded()[None, :], 9.0, 7.0)[0] == pytest.approx(
+        0.4 * (1.0 + math.sin(-math.pi / 4.0))
+    )
+    assert terrain_point(step.encoded()[None, :], 20.0, 0.0) == (0.8, 0.0, 0.0)
+    s = 0.4 * math.cos(0.3) + 0.2 * math.sin(0.3)
+    h, hx, hy = terrain_point(ridge.encoded()[None, :], 0.4, 0.2)
+    assert h == pytest.approx(0.25 * (1.0 + math.cos(2 * math.pi * s / 2.0)), abs=1e-14)
+    slope = -math.pi * 0.5 / 2.0 * math.sin(2 * math.pi * s / 2.0)
+    assert (hx, hy) == pytest.approx((slope * math.cos(0.3), slope * math.sin(0.3)), abs=1e-14)
+    assert terrain_point(trough.encoded()[None, :], -5.0, 0.0)[0] == pytest.approx(-0.4)
+    # the three summed, as a composite seabed encodes them
+    terrain = CompositeTerrain((step, ridge, trough))
+    assert terrain.height(9.0, 0.1) == pytest.approx(
+        sum(terrain_point(c.encoded()[None, :], 9.0, 0.1)[0] for c in (step, ridge, trough))
+    )

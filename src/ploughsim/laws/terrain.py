@@ -1,4 +1,5 @@
-r"""Compiled seabed height fields: planes and sandwave trains, summed, with their gradient.
+r"""Compiled seabed height fields: planes, sandwave trains, steps, ridges and troughs,
+summed, with their gradient.
 
 A terrain is encoded as a float table, one row per component, column 0 its kind:
 
@@ -7,11 +8,17 @@ A terrain is encoded as a float table, one row per component, column 0 its kind:
 * :data:`SANDWAVE`: the train's direction ``cos, sin`` and its eight precomputed constants,
   then ``bounded, has_start, start, has_end, end, taper``: the phase-warped cosine of
   :class:`ploughsim.terrain.sandwaves.SandwaveTrain` (equations and field ranges there),
-  with its half-cosine window :math:`w = (1 - \cos\pi t)/2` at bounded ends.
+  with its half-cosine window :math:`w = (1 - \cos\pi t)/2` at bounded ends;
+* :data:`STEP`: ``cos, sin, position, height, width``, the smooth step
+  :math:`h = \tfrac H2 (1 + \sin(\pi (s - p)/w))` over the ramp
+  (:class:`ploughsim.terrain.features.Step`);
+* :data:`BUMP`: ``cos, sin, position, signed height, width``, the :math:`\cos^2` ridge
+  (H > 0) or trough (H < 0) :math:`h = \tfrac H2 (1 + \cos(2\pi (s - p)/w))` over its
+  width (:class:`ploughsim.terrain.features.Ridge`, ``Trough``).
 
 Each function returns ``(h, h_x, h_y)`` [m, -, -]; the unit upward normal is
-:math:`(-h_x, -h_y, 1)/\sqrt{1 + h_x^2 + h_y^2}`. Terrain components without an encoding
-(features, gridded bathymetry) are evaluated by their Python classes.
+:math:`(-h_x, -h_y, 1)/\sqrt{1 + h_x^2 + h_y^2}`. Components without an encoding (gridded
+bathymetry) are evaluated by their Python classes.
 """
 
 from __future__ import annotations
@@ -24,6 +31,8 @@ from ploughsim.laws.compiled import compiled
 
 PLANE = 0.0
 SANDWAVE = 1.0
+STEP = 2.0
+BUMP = 3.0
 #: Columns of a terrain table row.
 ROW_WIDTH = 18
 
@@ -53,6 +62,32 @@ def sandwave_row(
     row[14], row[15] = (1.0, end) if end is not None else (0.0, 0.0)
     row[16] = taper
     return row
+
+
+def feature_row(kind: float, direction: tuple[float, float], position, height, width):
+    """Table row of a step (:data:`STEP`) or a ridge or trough (:data:`BUMP`)."""
+    row = np.zeros(ROW_WIDTH)
+    row[0], row[1], row[2] = kind, direction[0], direction[1]
+    row[3], row[4], row[5] = position, height, width
+    return row
+
+
+@compiled
+def feature_along(row, s):
+    """Height and slope ``(h, dh/ds)`` of a step or a bump at distance ``s`` [m]."""
+    position, height, width = row[3], row[4], row[5]
+    offset = (s - position) / width
+    if row[0] == STEP:
+        if offset <= -0.5:
+            return 0.0, 0.0
+        if offset >= 0.5:
+            return height, 0.0
+        angle = _PI * offset
+        return 0.5 * height * (1.0 + math.sin(angle)), 0.5 * _PI * height / width * math.cos(angle)
+    if offset <= -0.5 or offset >= 0.5:
+        return 0.0, 0.0
+    angle = 2.0 * _PI * offset
+    return 0.5 * height * (1.0 + math.cos(angle)), -_PI * height / width * math.sin(angle)
 
 
 @compiled
@@ -106,7 +141,10 @@ def component_point(row, x, y):
     if row[0] == PLANE:
         return x * row[1] + y * row[2], row[1], row[2]
     cosine, sine = row[1], row[2]
-    value, slope = sandwave_along(row, x * cosine + y * sine)
+    if row[0] == SANDWAVE:
+        value, slope = sandwave_along(row, x * cosine + y * sine)
+    else:
+        value, slope = feature_along(row, x * cosine + y * sine)
     return value, slope * cosine, slope * sine
 
 

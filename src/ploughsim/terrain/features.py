@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ploughsim.laws.terrain import BUMP, STEP, feature_along, feature_row
 from ploughsim.terrain.base import Directional, HeightField, direction, finite, require
 
 _PI = math.pi
@@ -70,10 +71,16 @@ class Step(Directional, HeightField):
     width: float
     heading: float = 0.0
     _direction: tuple[float, float] = field(init=False, repr=False, compare=False)
+    _row: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         _check(self.position, self.step_height, self.width, self.heading, "step_height")
         object.__setattr__(self, "_direction", direction(self.heading))
+        row = feature_row(STEP, self._direction, self.position, self.step_height, self.width)
+        object.__setattr__(self, "_row", row)
+
+    def encoded(self) -> np.ndarray:
+        return self._row
 
     @property
     def maximum_slope(self) -> float:
@@ -85,16 +92,7 @@ class Step(Directional, HeightField):
         return self.width
 
     def _along(self, s: float) -> tuple[float, float]:
-        offset = (s - self.position) / self.width
-        if offset <= -0.5:
-            return 0.0, 0.0
-        if offset >= 0.5:
-            return self.step_height, 0.0
-        angle = _PI * offset
-        return (
-            0.5 * self.step_height * (1.0 + math.sin(angle)),
-            0.5 * _PI * self.step_height / self.width * math.cos(angle),
-        )
+        return feature_along(self._row, s)
 
     def _along_array(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         offset = np.clip((s - self.position) / self.width, -0.5, 0.5)
@@ -120,13 +118,10 @@ class _Bump(Directional):
         return 0.5 * self.width  # type: ignore[attr-defined]
 
     def _along(self, s: float) -> tuple[float, float]:
-        width = self.width  # type: ignore[attr-defined]
-        offset = (s - self.position) / width  # type: ignore[attr-defined]
-        if offset <= -0.5 or offset >= 0.5:
-            return 0.0, 0.0
-        angle = 2.0 * _PI * offset
-        height = self._signed_height  # type: ignore[attr-defined]
-        return 0.5 * height * (1.0 + math.cos(angle)), -_PI * height / width * math.sin(angle)
+        return feature_along(self._row, s)  # type: ignore[attr-defined]
+
+    def encoded(self) -> np.ndarray:
+        return self._row  # type: ignore[attr-defined]
 
     def _along_array(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         width = self.width  # type: ignore[attr-defined]
@@ -161,11 +156,14 @@ class Ridge(_Bump, HeightField):
     heading: float = 0.0
     _direction: tuple[float, float] = field(init=False, repr=False, compare=False)
     _signed_height: float = field(init=False, repr=False, compare=False)
+    _row: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         _check(self.position, self.ridge_height, self.width, self.heading, "ridge_height")
         object.__setattr__(self, "_direction", direction(self.heading))
         object.__setattr__(self, "_signed_height", self.ridge_height)
+        row = feature_row(BUMP, self._direction, self.position, self.ridge_height, self.width)
+        object.__setattr__(self, "_row", row)
 
 
 @dataclass(frozen=True)
@@ -192,8 +190,11 @@ class Trough(_Bump, HeightField):
     heading: float = 0.0
     _direction: tuple[float, float] = field(init=False, repr=False, compare=False)
     _signed_height: float = field(init=False, repr=False, compare=False)
+    _row: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         _check(self.position, self.trough_depth, self.width, self.heading, "trough_depth")
         object.__setattr__(self, "_direction", direction(self.heading))
         object.__setattr__(self, "_signed_height", -self.trough_depth)
+        row = feature_row(BUMP, self._direction, self.position, -self.trough_depth, self.width)
+        object.__setattr__(self, "_row", row)
