@@ -2,9 +2,12 @@
 
 A bushing is a stiff spring-damper (0.1 mm per MN) in place of each revolute joint. Its
 settled loads must equal the closed-form statics within 1 % (the standard the revolute
-joints meet in tests/test_statics.py), and the revolute run's within 0.05 %: measured on
-the flat-sand example the means differ by 0.002 % (tow) and 0.004 % (skid-arm joint force),
-so 0.05 % still catches a bushing ten times softer or a reaction read in the wrong frame.
+joints meet in tests/test_statics.py), and the revolute run's closely. Measured on this
+one-point-contact flat-sand case (settled means, bushing against revolute): tow +0.0006 %,
+share depth +0.010 mm, skid-arm joint force 0.0001 %; with bushings ten times softer:
++0.0063 %, +0.099 mm, 0.0015 %. The tolerances (0.003 %, 0.05 mm, 0.0007 %) are five to
+seven times the spread and half what the ten-times-softer bushing moves, so they catch
+it, and a reaction read in a wrong frame (a rotated joint force) by far.
 """
 
 from __future__ import annotations
@@ -39,8 +42,8 @@ def test_bushing_hinges_match_hand_statics(runs):
 def test_bushing_hinges_match_revolute_joints(runs):
     _, revolute, bushing = runs
     exact, compliant = settled(revolute), settled(bushing)
-    assert float(compliant.tow_force) == pytest.approx(float(exact.tow_force), rel=5e-4)
-    assert float(compliant.share_depth) == pytest.approx(float(exact.share_depth), abs=1e-3)
+    assert float(compliant.tow_force) == pytest.approx(float(exact.tow_force), rel=3e-5)
+    assert float(compliant.share_depth) == pytest.approx(float(exact.share_depth), abs=5e-5)
     joint = compliant.skid_arm_joint_force.sel(skid="port").values
     reference = exact.skid_arm_joint_force.sel(skid="port").values
-    assert np.linalg.norm(joint - reference) <= 5e-4 * np.linalg.norm(reference)
+    assert np.linalg.norm(joint - reference) <= 7e-6 * np.linalg.norm(reference)
