@@ -12,10 +12,10 @@ from importlib import import_module
 
 from ploughsim.version import __version__
 
-#: Public name -> the module it comes from, imported on first use (PEP 562): a command
-#: such as ``ploughsim presets`` or ``ploughsim --version`` then imports neither the
-#: engine nor MoorPy, scipy.optimize, xarray or Dask.
-_LAZY = {
+#: Where each public name lives. They are imported on first use (PEP 562), so that
+#: ``import ploughsim`` (and every command-line call, ``--version`` and ``schema`` among
+#: them) does not load the multibody engine, MoorPy, scipy.optimize or Dask until asked.
+_PUBLIC = {
     "DeckError": "ploughsim.deck.loader",
     "Scenario": "ploughsim.deck.loader",
     "load_scenario": "ploughsim.deck.loader",
@@ -25,6 +25,20 @@ _LAZY = {
     "SteadyStateError": "ploughsim.steady",
     "steady_state": "ploughsim.steady",
 }
+
+
+def __getattr__(name: str):
+    module = _PUBLIC.get(name)
+    if module is None:
+        raise AttributeError(f"module 'ploughsim' has no attribute {name!r}")
+    value = getattr(import_module(module), name)
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_PUBLIC])
+
 
 __all__ = [
     "DeckError",
@@ -37,15 +51,3 @@ __all__ = [
     "simulate",
     "steady_state",
 ]
-
-
-def __getattr__(name: str):
-    if name in _LAZY:
-        value = getattr(import_module(_LAZY[name]), name)
-        globals()[name] = value  # once imported, an ordinary attribute
-        return value
-    raise AttributeError(f"module 'ploughsim' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))

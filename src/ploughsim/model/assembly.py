@@ -13,6 +13,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ploughsim.control.settings import DepthControlSettings, SteeringControlSettings
+from ploughsim.laws.mechanism import servo_cylinder_law
 from ploughsim.model.body_loads import HeelAndShare, ShoeContact
 from ploughsim.model.dynamic_towline import DynamicLineSettings
 from ploughsim.model.geometry import (
@@ -48,7 +49,9 @@ class Cylinder:
     damping: float
 
     def thrust(self, length: float, rate: float, commanded_length: float) -> float:
-        return -self.stiffness * (length - commanded_length) - self.damping * rate
+        return servo_cylinder_law(
+            float(length), float(rate), float(commanded_length), self.stiffness, self.damping
+        )
 
 
 @dataclass(frozen=True)

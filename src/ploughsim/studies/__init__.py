@@ -5,15 +5,16 @@ Studies never reach inside the engine; they call the public API (``steady_state`
 
 The study functions (:func:`sandwave_study`, :func:`steering_study`,
 :func:`slopes_study`, :func:`towline_study`) and the sweep runner are imported on first
-use, so that importing :func:`add_study_commands` for the command line loads neither the
-engine nor xarray, matplotlib or Dask.
+use, so that importing :func:`add_study_commands` for the command line does not load the
+engine, xarray or Dask.
 """
 
 import importlib
 
 from ploughsim.studies.cli import add_study_commands
 
-# imported on first use: the sweep runner pulls in xarray, the writers and matplotlib
+# The sweep runner too (it loads xarray, and Dask when run): the command line imports
+# this package to build its parser, and a command that runs no study needs neither.
 _LAZY = {
     "SweepAxis": "ploughsim.studies.sweep",
     "SweepStoreError": "ploughsim.studies.sweep",
