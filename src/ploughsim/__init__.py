@@ -4,6 +4,7 @@ Public API::
 
     scenario = ploughsim.load_scenario("examples/flat_sand.toml")
     results = ploughsim.simulate(scenario)        # time domain (Exudyn)
+    many = ploughsim.simulate_many(scenarios)     # cases in parallel on the local cores
     steady = ploughsim.steady_state(scenario)     # steady towing, no time-stepping
     results.data                                   # xarray.Dataset
 """
@@ -21,6 +22,7 @@ _PUBLIC = {
     "load_scenario": "ploughsim.deck.loader",
     "Results": "ploughsim.results",
     "simulate": "ploughsim.simulation",
+    "simulate_many": "ploughsim.batch",
     "SteadyState": "ploughsim.steady",
     "SteadyStateError": "ploughsim.steady",
     "steady_state": "ploughsim.steady",
@@ -49,5 +51,6 @@ __all__ = [
     "__version__",
     "load_scenario",
     "simulate",
+    "simulate_many",
     "steady_state",
 ]

@@ -63,7 +63,7 @@ LAYERS: tuple[tuple[tuple[str, ...], ...], ...] = (
     (("ploughsim.results",),),
     # one run end to end: run start, engine, co-simulation step, stream, results
     (("ploughsim.simulation",),),
-    (("ploughsim.studies", "ploughsim.calibration"),),
+    (("ploughsim.studies", "ploughsim.calibration", "ploughsim.batch"),),
     (("ploughsim.report",),),
     (("ploughsim.cli", "ploughsim"),),
 )
