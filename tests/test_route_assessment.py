@@ -9,13 +9,13 @@ import pytest
 from route_decks import target_table, unit_table, write_deck, write_route
 
 from ploughsim.cli import main
+from ploughsim.cosimulation.bollard_limited_start import bollard_limited_start
 from ploughsim.deck.loader import DeckError, load_scenario
 from ploughsim.route_assessment.assessment import assess_route
 from ploughsim.route_assessment.fields import log_multiplier_field, standard_markov_field
 from ploughsim.route_assessment.problem import prepare_route
 from ploughsim.route_assessment.station_solve import solve_node
 from ploughsim.steady import steady_state
-from ploughsim.vessel.limited_start import bollard_limited_start
 
 
 def _uniform(tmp_path, extra_route="", vessel="", seabed="", units=None, spacing="50 m"):

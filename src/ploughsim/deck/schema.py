@@ -16,7 +16,7 @@ import math
 from pathlib import PurePath, PureWindowsPath
 from typing import Annotated, Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import AliasChoices, Field, field_validator, model_validator
 
 from ploughsim.deck.control_schema import DepthControl, Route, SteeringControl, check_waypoints
 from ploughsim.deck.quantities import (
@@ -583,6 +583,12 @@ class Solver(Section):
         default=100.0, description="Newton residual tolerance [N]"
     )
     record_every: int = Field(default=1, ge=1, description="record one step in every N")
+    hinges: Literal["revolute", "bushing"] = Field(
+        default="revolute",
+        description="the mechanism's hinges: 'revolute' joints (exact, the reference) or "
+        "'bushing' (stiff spring-dampers, 0.1 mm per MN: fewer Newton iterations on "
+        "rough beds)",
+    )
 
 
 class Output(Section):
@@ -599,8 +605,11 @@ class Output(Section):
         description="time between two recorded rows; 0 keeps every step (solver.record_every,"
         " when coarser, wins) [s]",
     )
-    timeseries_csv: bool = Field(
-        default=True, description="also write timeseries.csv (results.nc holds the same)"
+    csv: bool = Field(
+        default=False,
+        description="also write timeseries.csv, one row per recorded row (record_period); "
+        "results.nc holds the same (off by default: about 1.4 kB a row, 4 MB for 300 s)",
+        validation_alias=AliasChoices("csv", "timeseries_csv"),
     )
 
     @field_validator("directory")

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ploughsim.laws.mechanism import apply_weights, two_pin_cylinder
 from ploughsim.model.assembly import PloughModel
 from ploughsim.model.body_loads import BodyLoad
 from ploughsim.model.geometry import Configuration, Pose, shoe_pitch
@@ -49,27 +50,73 @@ class LoadSet:
         self.torque[body] += cross(point - pose.position, force)
 
 
-def _pin_force(
-    loads: LoadSet,
-    poses: list[Pose],
-    motions: list[BodyMotion],
-    first: tuple[int, np.ndarray],
-    second: tuple[int, np.ndarray],
-    thrust_law: Callable[[float, float], float],
-) -> tuple[float, float, float]:
-    """Apply a two-pin actuator's force; returns (thrust, length, rate)."""
+@dataclass(frozen=True)
+class StackedState:
+    """The bodies' state as stacked arrays for the compiled laws (body order)."""
+
+    positions: np.ndarray  # (b, 3) [m]
+    rotations: np.ndarray  # (b, 3, 3) body to world
+    velocities: np.ndarray  # (b, 3) of the reference points [m/s]
+    angular_velocities: np.ndarray  # (b, 3) [rad/s]
+
+    @classmethod
+    def of(cls, poses, motions: list[BodyMotion]) -> StackedState:
+        return cls(
+            np.array([pose.position for pose in poses], dtype=float),
+            np.array([pose.rotation for pose in poses], dtype=float),
+            np.array([motion.velocity for motion in motions], dtype=float),
+            np.array([motion.angular_velocity for motion in motions], dtype=float),
+        )
+
+
+@dataclass(frozen=True)
+class BodyConstants:
+    """Mass properties of the bodies stacked for the compiled laws (body order)."""
+
+    centres_of_gravity: np.ndarray  # (b, 3) local [m]
+    submerged_weights: np.ndarray  # (b,) [N]
+    masses: np.ndarray  # (b,) [kg]
+    inertias: np.ndarray  # (b, 3, 3) about the CG, local [kg m2]
+
+
+#: Stacked constants by geometry, built once per model (geometries are frozen); the
+#: geometry is kept with them so its id cannot be reused while the entry lives.
+_CONSTANTS: dict[int, tuple[object, BodyConstants]] = {}
+
+
+def body_constants(geometry) -> BodyConstants:
+    """The bodies' mass properties of ``geometry`` as stacked arrays."""
+    entry = _CONSTANTS.get(id(geometry))
+    if entry is None or entry[0] is not geometry:
+        bodies = geometry.bodies
+        constants = BodyConstants(
+            np.array([data.centre_of_gravity for data in bodies], dtype=float),
+            np.array([data.submerged_weight for data in bodies], dtype=float),
+            np.array([data.mass for data in bodies], dtype=float),
+            np.array([data.inertia for data in bodies], dtype=float),
+        )
+        entry = _CONSTANTS[id(geometry)] = (geometry, constants)
+    return entry[1]
+
+
+def _cylinder(loads: LoadSet, state: StackedState, first, second, cylinder, command):
+    """Apply a two-pin servo cylinder's force; returns (thrust, length, rate)."""
     (body_a, local_a), (body_b, local_b) = first, second
-    arm_a = poses[body_a].rotation @ local_a
-    arm_b = poses[body_b].rotation @ local_b
-    point_a, point_b = poses[body_a].position + arm_a, poses[body_b].position + arm_b
-    chord = point_b - point_a
-    length = float(norm(chord))
-    unit = chord / length
-    rate = float(np.dot(unit, motions[body_b].of_point(arm_b) - motions[body_a].of_point(arm_a)))
-    thrust = thrust_law(length, rate)
-    loads.add(body_a, poses[body_a], point_a, -thrust * unit)
-    loads.add(body_b, poses[body_b], point_b, thrust * unit)
-    return thrust, length, rate
+    return two_pin_cylinder(
+        state.positions,
+        state.rotations,
+        state.velocities,
+        state.angular_velocities,
+        body_a,
+        np.asarray(local_a, dtype=float),
+        body_b,
+        np.asarray(local_b, dtype=float),
+        cylinder.stiffness,
+        cylinder.damping,
+        float(command),
+        loads.force,
+        loads.torque,
+    )
 
 
 def evaluate_loads(
@@ -104,15 +151,61 @@ def evaluate_loads(
     geometry = model.geometry
     poses = list(configuration.poses)
     loads = LoadSet()
+    audit = _EnergyRates()
+    state = StackedState.of(poses, motions)
+    constants = body_constants(geometry)
+    apply_weights(
+        state.positions,
+        state.rotations,
+        constants.centres_of_gravity,
+        constants.submerged_weights,
+        loads.force,
+        loads.torque,
+    )
+    _add_shoes(model, configuration, poses, motions, element_load, loads, audit)
+    _add_heel_and_share(model, poses, motions, floor, element_load, loads, audit)
+    _add_cylinders(
+        loads,
+        audit,
+        state,
+        model.depth_cylinder,
+        [(FRAME, pin) for pin in geometry.depth_cylinder_frame_pins],
+        [(arm, pin) for arm, pin in zip(ARMS, geometry.depth_cylinder_arm_pins, strict=True)],
+        depth_cylinder_commands,
+        "depth_cylinder",
+    )
+    if steering_cylinder_commands is None:
+        steering_cylinder_commands = model.steering_cylinder_commanded_lengths()
+    _add_cylinders(
+        loads,
+        audit,
+        state,
+        model.steering_cylinder,
+        [(BODY, pin) for pin in geometry.steering_cylinder_body_pins],
+        [(FRAME, pin) for pin in geometry.steering_cylinder_frame_pins],
+        steering_cylinder_commands,
+        "steering_cylinder",
+    )
+    _add_towline(model, poses[BODY], motions[BODY], vessel_position, vessel_velocity, loads, audit)
+    loads.parts["friction_power"] = audit.friction_power
+    loads.parts["damping_power"] = audit.damping_power
+    loads.parts["elastic_energy"] = audit.elastic_energy
+    return loads
+
+
+@dataclass
+class _EnergyRates:
+    """The energy audit's sums over the elements, added in a fixed order (bitwise
+    repeatable): friction and damping power [W] and stored elastic energy [J]."""
+
+    friction_power: float = 0.0
+    damping_power: float = 0.0
+    elastic_energy: float = 0.0
+
+
+def _add_shoes(model, configuration, poses, motions, element_load, loads, audit) -> None:
+    """Shoe contact and shoe pitch stops of both sides, and their parts."""
     parts = loads.parts
-    friction_power = damping_power = elastic_energy = 0.0
-
-    for body, data in enumerate(geometry.bodies):
-        pose = poses[body]
-        loads.add(
-            body, pose, pose.point(data.centre_of_gravity), np.array([0, 0, -data.submerged_weight])
-        )
-
     for side, (arm, shoe_body) in enumerate(zip(ARMS, SHOES, strict=True)):
         shoe = element_load(
             ("shoe", side),
@@ -130,9 +223,9 @@ def evaluate_loads(
         parts.setdefault("skid_friction_force", []).append(shoe.parts["friction_force"])
         parts.setdefault("skid_lateral_force", []).append(shoe.parts["lateral_force"])
         parts.setdefault("skid_sinkage", []).append(shoe.parts["sinkage"])
-        friction_power += shoe.parts["friction_power"]
-        damping_power += shoe.parts["damping_power"]
-        elastic_energy += shoe.parts["stored_energy"]
+        audit.friction_power += shoe.parts["friction_power"]
+        audit.damping_power += shoe.parts["damping_power"]
+        audit.elastic_energy += shoe.parts["stored_energy"]
         stop_torque = 0.0
         pitch = shoe_pitch(configuration, side)
         if model.shoe_stops is not None:
@@ -144,11 +237,14 @@ def evaluate_loads(
             stop_torque = stop.torque
             loads.torque[shoe_body] += stop.torque * axis
             loads.torque[arm] -= stop.torque * axis
-            damping_power += stop.damping_power
-            elastic_energy += stop.stored_energy
+            audit.damping_power += stop.damping_power
+            audit.elastic_energy += stop.stored_energy
         parts.setdefault("shoe_pitch", []).append(pitch)
         parts.setdefault("shoe_stop_torque", []).append(stop_torque)
 
+
+def _add_heel_and_share(model, poses, motions, floor, element_load, loads, audit) -> None:
+    """Heel contact on the trench floor and the share's soil force on the body."""
     body_pose = poses[BODY]
     soil = element_load(
         "heel_and_share",
@@ -163,6 +259,7 @@ def evaluate_loads(
     )
     loads.force[BODY] += soil.force
     loads.torque[BODY] += soil.torque
+    parts = loads.parts
     for key in (
         "share_depth",
         "soil_force_static",
@@ -176,58 +273,38 @@ def evaluate_loads(
     parts["heel_normal_force"] = soil.parts["normal_force"]
     parts["heel_sinkage"] = soil.parts["sinkage"]
     parts["heel_friction_force"] = soil.parts["friction_force"]
-    friction_power += soil.parts["friction_power"]
-    damping_power += soil.parts["damping_power"]
-    elastic_energy += soil.parts["stored_energy"]
+    audit.friction_power += soil.parts["friction_power"]
+    audit.damping_power += soil.parts["damping_power"]
+    audit.elastic_energy += soil.parts["stored_energy"]
 
-    cylinder = model.depth_cylinder
-    for side, arm in enumerate(ARMS):
-        command = depth_cylinder_commands[side]
-        thrust, length, rate = _pin_force(
-            loads,
-            poses,
-            motions,
-            (FRAME, geometry.depth_cylinder_frame_pins[side]),
-            (arm, geometry.depth_cylinder_arm_pins[side]),
-            lambda length, rate, command=command: cylinder.thrust(length, rate, command),
+
+def _add_cylinders(loads, audit, state, cylinder, first_pins, second_pins, commands, name) -> None:
+    """A port/starboard pair of cylinders between ``first_pins`` and ``second_pins``
+    ((body, local point) each); parts ``{name}_force`` (thrust) and ``{name}_length``."""
+    for side, command in enumerate(commands):
+        thrust, length, rate = _cylinder(
+            loads, state, first_pins[side], second_pins[side], cylinder, command
         )
-        parts.setdefault("depth_cylinder_force", []).append(thrust)
-        parts.setdefault("depth_cylinder_length", []).append(length)
-        damping_power += cylinder.damping * rate**2
-        elastic_energy += 0.5 * cylinder.stiffness * (length - command) ** 2
+        loads.parts.setdefault(f"{name}_force", []).append(thrust)
+        loads.parts.setdefault(f"{name}_length", []).append(length)
+        audit.damping_power += cylinder.damping * rate**2
+        audit.elastic_energy += 0.5 * cylinder.stiffness * (length - command) ** 2
 
-    steering = model.steering_cylinder
-    if steering_cylinder_commands is None:
-        steering_cylinder_commands = model.steering_cylinder_commanded_lengths()
-    for side, command in enumerate(steering_cylinder_commands):
-        thrust, length, rate = _pin_force(
-            loads,
-            poses,
-            motions,
-            (BODY, geometry.steering_cylinder_body_pins[side]),
-            (FRAME, geometry.steering_cylinder_frame_pins[side]),
-            lambda length, rate, command=command: steering.thrust(length, rate, command),
-        )
-        parts.setdefault("steering_cylinder_force", []).append(thrust)
-        parts.setdefault("steering_cylinder_length", []).append(length)
-        damping_power += steering.damping * rate**2
-        elastic_energy += 0.5 * steering.stiffness * (length - command) ** 2
 
-    bridle_arm = body_pose.rotation @ geometry.tow_point
+def _add_towline(model, body_pose, body_motion, vessel_position, vessel_velocity, loads, audit):
+    """The towline's force at the bridle, and the vessel-end force."""
+    bridle_arm = body_pose.rotation @ model.geometry.tow_point
     bridle = body_pose.position + bridle_arm
-    bridle_velocity = motions[BODY].of_point(bridle_arm)
+    bridle_velocity = body_motion.of_point(bridle_arm)
     tow, tow_vessel = model.towline.line_forces(
         bridle, bridle_velocity, vessel_position, vessel_velocity
     )
-    elastic_energy += model.towline.stored_energy(bridle, vessel_position)
+    audit.elastic_energy += model.towline.stored_energy(bridle, vessel_position)
     loads.add(BODY, body_pose, bridle, tow)
+    parts = loads.parts
     parts["tow_force_vector"] = tow
     parts["tow_force_vessel_vector"] = np.asarray(tow_vessel, float)
     parts["tow_force_vessel"] = float(norm(tow_vessel))
     parts["bridle_position"] = bridle
     parts["bridle_velocity"] = bridle_velocity
     parts["towline_power"] = float(np.dot(tow, bridle_velocity))
-    parts["friction_power"] = friction_power
-    parts["damping_power"] = damping_power
-    parts["elastic_energy"] = elastic_energy
-    return loads

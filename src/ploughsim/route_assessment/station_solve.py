@@ -12,9 +12,9 @@ the share depth required for the target DoL, capped at the plough's maximum dept
    rating :math:`F_r` (each only where the deck gives it). :math:`u \le 1`: done.
 2. Otherwise the tow slows: :math:`u(V) = 1` by Brent's method on
    :math:`[V_{min}, V_s]`, :math:`V_{min}` the minimum useful speed; for the bollard pull
-   alone this is the bollard-limited steady solve
-   (:func:`ploughsim.vessel.bollard_limited_start`), the resistance falling with speed
-   through the soil's rate term.
+   alone this is the bollard-limited steady solve (``bollard_limited_start`` of
+   :mod:`ploughsim.cosimulation.bollard_limited_start`), the resistance falling with
+   speed through the soil's rate term.
 3. If even :math:`u(V_{min}) > 1`, the plough ploughs shallower at :math:`V_{min}`: the
    deepest depth with :math:`u = 1`, by Brent's method between the plough's shallowest
    depth of steady towing and the required depth. If even the shallowest is too much,
