@@ -3,6 +3,7 @@
 Usage::
 
     .venv/bin/python benchmarks/route_assessment.py [--realisations 200] [--skip-monte-carlo]
+        [--bollard-pull "90 tf"]
 
 The route is 10 km in three units (sand, soft clay, firm clay), with a 25 deg bend and a
 10 m fall over about 1 km, a bollard pull that slows the tow in the firm clay, two target
@@ -94,7 +95,7 @@ depth_of_lowering = "1.2 m"
 """
 
 
-def write_benchmark_deck(folder: Path) -> Path:
+def write_benchmark_deck(folder: Path, bollard_pull: str = "75 tf") -> Path:
     """The benchmark deck and its 10 km route (east, a 25 deg bend at KP 5 km, east-north-east)."""
     x, y, heading, kp = 0.0, 0.0, 0.0, 0.0
     rows = [(0.0, 0.0, 0.0)]
@@ -106,7 +107,9 @@ def write_benchmark_deck(folder: Path) -> Path:
         f"{k:.3f},{600000 + e:.3f},{6000000 + n:.3f}" for k, e, n in rows
     ]
     (folder / "route.csv").write_text("\n".join(lines) + "\n")
-    (folder / "deck.toml").write_text(DECK)
+    (folder / "deck.toml").write_text(
+        DECK.replace('bollard_pull = "75 tf"', f'bollard_pull = "{bollard_pull}"')
+    )
     return folder / "deck.toml"
 
 
@@ -114,12 +117,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--realisations", type=int, default=200)
     parser.add_argument("--skip-monte-carlo", action="store_true")
+    parser.add_argument(
+        "--bollard-pull", default="75 tf", help='e.g. "90 tf": no unit is then limited'
+    )
     arguments = parser.parse_args()
     from ploughsim.deck.loader import load_scenario
     from ploughsim.route_assessment.assessment import assess_route
 
     with tempfile.TemporaryDirectory() as folder:
-        scenario = load_scenario(write_benchmark_deck(Path(folder)))
+        scenario = load_scenario(write_benchmark_deck(Path(folder), arguments.bollard_pull))
         start = time.perf_counter()
         data = assess_route(scenario)
         wall = time.perf_counter() - start
