@@ -24,6 +24,7 @@ from ploughsim.cosimulation.step import CoSimulationStep
 from ploughsim.deck.loader import Scenario
 from ploughsim.engine.coupled_towline import CoupledDynamicTowline, run_seafloor
 from ploughsim.engine.exudyn_adapter import EngineSettings, ExudynPlough
+from ploughsim.engine.reduced import CompiledEngineSettings, ReducedPlough
 from ploughsim.interruption import StopRequest
 from ploughsim.model.assembly import PloughModel
 from ploughsim.model.slope_check import slope_warnings
@@ -137,7 +138,8 @@ def simulate(
         scenario, steady.vessel_position, initial_speed=model.speed
     )
     run_model = _time_domain_model(run_scenario, model, steady, vessel)
-    settings = EngineSettings(
+    compiled = model.solver.engine == "compiled"
+    settings = (CompiledEngineSettings if compiled else EngineSettings)(
         model.solver.time_step,
         model.solver.duration,
         model.solver.spectral_radius,
@@ -150,7 +152,7 @@ def simulate(
     trench = TrenchProfile(
         tip[0], tip[2], slope=float(slope_x), cross_slope=float(slope_y), start_y=float(tip[1])
     )
-    engine = ExudynPlough(
+    engine = (ReducedPlough if compiled else ExudynPlough)(
         run_model,
         steady.coordinates,
         (steady.depth_cylinder_command,) * 2,

@@ -128,6 +128,7 @@ def build_plough_model(scenario: Scenario) -> PloughModel:
             deck.solver.newton_absolute_tolerance,
             record_interval(deck),
             deck.solver.hinges,
+            deck.solver.engine,
         ),
     )
     check_reachable(model)

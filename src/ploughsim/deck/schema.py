@@ -589,6 +589,11 @@ class Solver(Section):
         "'bushing' (stiff spring-dampers, 0.1 mm per MN: fewer Newton iterations on "
         "rough beds)",
     )
+    engine: Literal["exudyn", "compiled"] = Field(
+        default="exudyn",
+        description="the multibody engine: 'exudyn' (the reference) or 'compiled' (the "
+        "plough's equations in its eleven joint coordinates, docs/engine.md)",
+    )
 
 
 class Output(Section):

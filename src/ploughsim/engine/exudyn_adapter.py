@@ -35,6 +35,7 @@ from exudyn.utilities import (
     RigidBodyInertia,
 )
 
+from ploughsim.engine.inputs import EngineInputs
 from ploughsim.model.body_loads import BodyLoad
 from ploughsim.model.geometry import Configuration, Pose
 from ploughsim.model.loads import BodyMotion
@@ -152,7 +153,7 @@ def _body_load_function(evaluate: Callable, name=None, last: LastEvaluations | N
     return user_function
 
 
-class ExudynPlough:
+class ExudynPlough(EngineInputs):
     """Exudyn system of the plough, built from a model and an initial configuration.
 
     Parameters
@@ -189,20 +190,8 @@ class ExudynPlough:
     ):
         from ploughsim.model.geometry import configuration
 
-        self.model = model
-        self.settings = settings
-        self.vessel_start = np.asarray(vessel_start, float)
-        self.vessel_velocity = np.array([model.speed, 0.0, 0.0])
-        if vessel_motion is None:
-            vessel_origin, vessel_velocity = self.vessel_start, self.vessel_velocity
-
-            def vessel_motion(time: float) -> tuple[np.ndarray, np.ndarray]:
-                return vessel_origin + vessel_velocity * time, vessel_velocity
-
-        self.vessel_motion = vessel_motion
+        super().__init__(model, settings, vessel_start, depth_cylinder_commands, vessel_motion)
         self.last_evaluations = LastEvaluations()
-        self.depth_cylinder_commands = tuple(depth_cylinder_commands)
-        self.steering_cylinder_commands = tuple(model.steering_cylinder_commanded_lengths())
         geometry = model.geometry
         self.system_container = exu.SystemContainer()
         mbs = self.mbs = self.system_container.AddSystem()

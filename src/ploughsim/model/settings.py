@@ -46,3 +46,4 @@ class SolverSettings:
     newton_absolute_tolerance: float  # [N]
     record_interval: int  # steps between two kept rows of output
     hinges: str = "revolute"  # "revolute" joints or stiff "bushing" spring-dampers
+    engine: str = "exudyn"  # "exudyn" (the reference) or "compiled" (joint coordinates)
