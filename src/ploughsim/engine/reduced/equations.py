@@ -43,9 +43,8 @@ the reference point, torque :math:`T_b` about it, world axes)
 :math:`Q = \sum_b J_{p,b}^T F_b + J_{\omega,b}^T T_b`. The motion is
 :math:`M\ddot q + c = Q`.
 
-All functions take and return plain arrays and are compiled once (numba, cached on disk,
-no fastmath: bitwise repeatable runs). They sit in one module because numba keys its
-cache on a function's own file: a change here recompiles every caller.
+All functions take and return plain arrays and are compiled once (numba, cached on disk
+by :mod:`ploughsim.engine.reduced.compiled`, no fastmath: bitwise repeatable runs).
 """
 
 from __future__ import annotations
@@ -54,7 +53,7 @@ import math
 
 import numpy as np
 
-from ploughsim.laws.compiled import compiled
+from ploughsim.engine.reduced.compiled import compiled
 
 #: Coordinate count and body count of the tree.
 COORDINATES = 11
@@ -274,3 +273,33 @@ def centre_of_gravity_accelerations(
             + _cross(omega, _cross(omega, lever))
         )
     return result
+
+
+@compiled
+def joint_reactions(
+    rotations,
+    jacobians,
+    angular_velocities,
+    bias,
+    centres_of_gravity,
+    masses,
+    forces,
+    accelerations,
+):
+    """Hinge forces (arm on frame) and pin forces (shoe on arm), world, (2, 3) each [N].
+
+    Newton's second law on the sub-tree beyond a joint: the joint's force on the sub-tree
+    is the sum of :math:`m a_{cg}` less the external forces on it, so the force the
+    sub-tree exerts back on its parent is :math:`\\sum (F_{ext} - m\\,a_{cg})` over the
+    sub-tree (an arm and its shoe for a hinge, the shoe for a pin).
+    """
+    cg_accelerations = centre_of_gravity_accelerations(
+        rotations, jacobians, angular_velocities, bias, centres_of_gravity, accelerations
+    )
+    hinges = np.zeros((2, 3))
+    pins = np.zeros((2, 3))
+    for side in range(2):
+        arm, shoe = 2 + side, 4 + side
+        pins[side] = forces[shoe] - masses[shoe] * cg_accelerations[shoe]
+        hinges[side] = pins[side] + forces[arm] - masses[arm] * cg_accelerations[arm]
+    return hinges, pins

@@ -25,16 +25,24 @@ import numpy as np
 
 from ploughsim.engine.exudyn_adapter import EngineSettings, EngineState, LastEvaluations
 from ploughsim.engine.inputs import EngineInputs
+from ploughsim.engine.reduced.compiled_step import advance as compiled_advance
 from ploughsim.engine.reduced.equations import (
     ANCESTORS,
-    centre_of_gravity_accelerations,
     generalised_forces,
+    joint_reactions,
     mass_matrix_and_bias,
     tree_kinematics,
 )
-from ploughsim.engine.reduced.integrator import AlphaCoefficients, GeneralisedAlpha, StepState
+from ploughsim.engine.reduced.integrator import (
+    MAXIMUM_HALVINGS,
+    AlphaCoefficients,
+    GeneralisedAlpha,
+    StepState,
+)
+from ploughsim.engine.reduced.plough_loads import compiled_case, law_parameters
 from ploughsim.model.geometry import COORDINATE_COUNT, SHOE_PITCH, Configuration, Pose
-from ploughsim.model.loads import ARMS, SHOES, BodyMotion, body_constants, evaluate_loads
+from ploughsim.model.loads import BodyMotion, body_constants, evaluate_loads
+from ploughsim.model.trench import TrenchProfile
 
 ENGINE_NAME = "ploughsim reduced-coordinate engine (numba)"
 
@@ -62,17 +70,22 @@ class CompiledEngineSettings(EngineSettings):
         )
 
 
-def free_coordinates(geometry) -> np.ndarray:
-    """Indices of the coordinates that move: all eleven, or nine with rigid shoes."""
+def locked_coordinates(geometry) -> np.ndarray:
+    """Which of the eleven coordinates are held: the shoe pitches of rigid shoes."""
+    locked = np.zeros(COORDINATE_COUNT, dtype=bool)
     if geometry.shoe_mount == "rigid":
-        return np.arange(SHOE_PITCH)
-    return np.arange(COORDINATE_COUNT)
+        locked[SHOE_PITCH:] = True
+    return locked
 
 
 class ReducedPlough(EngineInputs):
     """The plough in joint coordinates, from a model and an initial configuration.
 
-    Parameters are those of :class:`ploughsim.engine.exudyn_adapter.ExudynPlough`.
+    Parameters are those of :class:`ploughsim.engine.exudyn_adapter.ExudynPlough`. Where
+    every law of the model has a compiled form and the heel bears on a
+    :class:`~ploughsim.model.trench.TrenchProfile`, each step is one compiled call
+    (:mod:`ploughsim.engine.reduced.compiled_step`); otherwise the same integrator runs
+    in Python with :func:`~ploughsim.model.loads.evaluate_loads` as its load function.
     """
 
     def __init__(
@@ -91,37 +104,65 @@ class ReducedPlough(EngineInputs):
         # none per element, so the recorder evaluates them (measured in the benchmark)
         self.last_evaluations = LastEvaluations()
         geometry = model.geometry
-        self._pivot = np.asarray(geometry.pivot, float)
-        self._hinges = np.array(geometry.hinges, float)
-        self._pins = np.array(geometry.shoe_pins, float)
-        self._constants = body_constants(geometry)
-        self.free = free_coordinates(geometry)
+        constants = self._constants = body_constants(geometry)
+        self.locked = locked_coordinates(geometry)
+        self._tree = (
+            ANCESTORS,
+            np.asarray(geometry.pivot, float),
+            np.array(geometry.hinges, float),
+            np.array(geometry.shoe_pins, float),
+        )
         q = np.zeros(COORDINATE_COUNT)
         start = np.asarray(initial, float)
         q[: start.size] = start
-        self._q_full = q
         rates = np.zeros(COORDINATE_COUNT)
         rates[0] = model.speed  # every body moves with the tow speed at the start
-        self._rates_full = rates
         self.time = 0.0
+        self.coefficients = AlphaCoefficients.of(settings.spectral_radius)
         self.integrator = GeneralisedAlpha(
-            self._residual,
-            AlphaCoefficients.of(settings.spectral_radius),
-            settings.newton_absolute_tolerance,
+            self._residual, self.coefficients, settings.newton_absolute_tolerance
         )
         self._last: tuple | None = None  # kinematics and loads of the last residual
-        accelerations = self._initial_accelerations()
-        self._state = StepState(q[self.free], rates[self.free], accelerations, accelerations)
+        mass_matrix, velocity_forces, forces = self._equations(q, rates, 0.0)
+        free = ~self.locked
+        accelerations = np.zeros(COORDINATE_COUNT)
+        accelerations[free] = np.linalg.solve(
+            mass_matrix[np.ix_(free, free)], (forces - velocity_forces)[free]
+        )
+        self._state = StepState(q, rates, accelerations, accelerations.copy())
         self._reactions = self._joint_reactions(accelerations)
+        self.trench = getattr(floor, "__self__", None)
+        self.compiled = compiled_case(model) and isinstance(self.trench, TrenchProfile)
+        if self.compiled:
+            self._system = (
+                *self._tree,
+                constants.centres_of_gravity,
+                constants.masses,
+                constants.inertias,
+                self.locked,
+                (
+                    constants.centres_of_gravity,
+                    constants.submerged_weights,
+                    np.array(geometry.shoe_points, float),
+                    np.asarray(geometry.heel_points, float),
+                    np.asarray(geometry.tow_point, float),
+                    np.array(geometry.depth_cylinder_frame_pins, float),
+                    np.array(geometry.depth_cylinder_arm_pins, float),
+                    np.array(geometry.steering_cylinder_body_pins, float),
+                    np.array(geometry.steering_cylinder_frame_pins, float),
+                ),
+                law_parameters(model),
+                np.ascontiguousarray(model.heel_and_share.seabed.table, dtype=float),
+            )
+            k = self.coefficients
+            self._coefficients = np.array([k.alpha_m, k.alpha_f, k.gamma, k.beta])
+            self._matrix = np.zeros((COORDINATE_COUNT, COORDINATE_COUNT))
+            self._matrix_step = np.zeros(1)
+            self.work = np.zeros(5, dtype=np.int64)
 
     # ---- equations -------------------------------------------------------------
-    def _full(self, free_values: np.ndarray, template: np.ndarray) -> np.ndarray:
-        full = template.copy()
-        full[self.free] = free_values
-        return full
-
     def _kinematics(self, q: np.ndarray, rates: np.ndarray):
-        return tree_kinematics(q, rates, ANCESTORS, self._pivot, self._hinges, self._pins)
+        return tree_kinematics(q, rates, *self._tree)
 
     def _loads(self, kinematics, time: float):
         positions, rotations, _, velocities, angular_velocities, _ = kinematics
@@ -131,23 +172,19 @@ class ReducedPlough(EngineInputs):
         )
         motions = [BodyMotion(velocities[b], angular_velocities[b]) for b in range(6)]
         vessel_position, vessel_velocity = self.vessel_motion(time)
-        return (
+        return evaluate_loads(
+            self.model,
             configuration,
             motions,
-            evaluate_loads(
-                self.model,
-                configuration,
-                motions,
-                self.floor,
-                self.depth_cylinder_commands,
-                vessel_position,
-                vessel_velocity,
-                self.steering_cylinder_commands,
-            ),
+            self.floor,
+            self.depth_cylinder_commands,
+            vessel_position,
+            vessel_velocity,
+            self.steering_cylinder_commands,
         )
 
-    def _equations(self, q_full, rates_full, time):
-        kinematics = self._kinematics(q_full, rates_full)
+    def _equations(self, q, rates, time):
+        kinematics = self._kinematics(q, rates)
         _, rotations, jacobians, _, angular_velocities, bias = kinematics
         constants = self._constants
         mass_matrix, velocity_forces = mass_matrix_and_bias(
@@ -159,48 +196,75 @@ class ReducedPlough(EngineInputs):
             constants.masses,
             constants.inertias,
         )
-        configuration, motions, loads = self._loads(kinematics, time)
+        loads = self._loads(kinematics, time)
         forces = generalised_forces(jacobians, loads.force, loads.torque)
-        self._last = (kinematics, configuration, motions, loads)
+        self._last = (kinematics, loads.force)
         return mass_matrix, velocity_forces, forces
 
     def _residual(self, q, rates, accelerations, time):
-        q_full = self._full(q, self._q_full)
-        rates_full = self._full(rates, np.zeros(COORDINATE_COUNT))
-        mass_matrix, velocity_forces, forces = self._equations(q_full, rates_full, time)
-        free = self.free
-        full_accelerations = self._full(accelerations, np.zeros(COORDINATE_COUNT))
-        return (mass_matrix @ full_accelerations + velocity_forces - forces)[free]
-
-    def _initial_accelerations(self) -> np.ndarray:
-        mass_matrix, velocity_forces, forces = self._equations(self._q_full, self._rates_full, 0.0)
-        free = self.free
-        return np.linalg.solve(mass_matrix[np.ix_(free, free)], (forces - velocity_forces)[free])
+        mass_matrix, velocity_forces, forces = self._equations(q, rates, time)
+        result = mass_matrix @ accelerations + velocity_forces - forces
+        result[self.locked] = accelerations[self.locked]  # a held coordinate stays put
+        return result
 
     def _joint_reactions(self, accelerations: np.ndarray):
-        """Hinge forces (arm on frame) and pin forces (shoe on arm) [N], world, (2, 3) each.
-
-        Newton's second law on the sub-tree beyond a joint: the joint's force on the
-        sub-tree is the sum of m a_cg less the external loads on it, so the force the
-        sub-tree exerts back is F_ext - m a_cg summed over the sub-tree.
-        """
-        kinematics, _, _, loads = self._last
-        _, rotations, jacobians, _, angular_velocities, bias = kinematics
+        """Hinge forces (arm on frame) and pin forces (shoe on arm) at the last residual."""
+        (_, rotations, jacobians, _, angular_velocities, bias), forces = self._last
         constants = self._constants
-        cg_accelerations = centre_of_gravity_accelerations(
+        return joint_reactions(
             rotations,
             jacobians,
             angular_velocities,
             bias,
             constants.centres_of_gravity,
-            self._full(accelerations, np.zeros(COORDINATE_COUNT)),
+            constants.masses,
+            forces,
+            accelerations,
         )
-        unbalanced = loads.force - constants.masses[:, None] * cg_accelerations
-        pins = np.array([unbalanced[shoe] for shoe in SHOES])
-        hinges = np.array(
-            [unbalanced[arm] + unbalanced[shoe] for arm, shoe in zip(ARMS, SHOES, strict=True)]
+
+    def _step_inputs(self, time: float, step: float) -> tuple:
+        """The compiled step's inputs: trench, commands, line and vessel for this step."""
+        trench, line = self.trench, self.model.towline
+        start_position, start_velocity = self.vessel_motion(time)
+        end_position, end_velocity = self.vessel_motion(time + step)
+        return (
+            (trench._x, trench._z, trench._y, trench._cross),
+            trench._count,
+            float(trench.slope),
+            np.array([*self.depth_cylinder_commands, *self.steering_cylinder_commands]),
+            np.array([line.stiffness, line.unstretched_length, line.damping, line.payout_rate]),
+            np.array([start_position, start_velocity, end_position, end_velocity], float),
+            np.array([time, step]),
         )
-        return hinges, pins
+
+    def _advance(self, time: float, step: float) -> bool:
+        """Take one step from ``time``; False when even its sub-steps do not converge."""
+        if not self.compiled:
+            result = self.integrator.advance(self._state, time, step)
+            if result is None:
+                return False
+            self._state = result
+            self._reactions = self._joint_reactions(result.accelerations)
+            return True
+        state = self._state
+        packed = np.array([state.q, state.rates, state.accelerations, state.algorithmic])
+        converged, packed, hinges, pins = compiled_advance(
+            self._system,
+            self._step_inputs(time, step),
+            packed,
+            time,
+            step,
+            self._coefficients,
+            float(self.settings.newton_absolute_tolerance),
+            self._matrix,
+            self._matrix_step,
+            self.work,
+        )
+        if not converged:
+            return False
+        self._state = StepState(packed[0], packed[1], packed[2], packed[3])
+        self._reactions = (hinges, pins)
+        return True
 
     # ---- the adapter interface --------------------------------------------------
     def set_depth_cylinder_commands(self, lengths: tuple[float, float]) -> None:
@@ -217,13 +281,11 @@ class ReducedPlough(EngineInputs):
 
     def state(self, time: float) -> EngineState:
         """The current state of every body (world frame) and the joint reactions."""
-        q_full = self._full(self._state.q, self._q_full)
-        rates_full = self._full(self._state.rates, np.zeros(COORDINATE_COUNT))
         positions, rotations, _, velocities, angular_velocities, _ = self._kinematics(
-            q_full, rates_full
+            self._state.q, self._state.rates
         )
-        poses = [Pose(positions[b].copy(), rotations[b].copy()) for b in range(6)]
-        motions = [BodyMotion(velocities[b].copy(), angular_velocities[b].copy()) for b in range(6)]
+        poses = [Pose(positions[b], rotations[b]) for b in range(6)]
+        motions = [BodyMotion(velocities[b], angular_velocities[b]) for b in range(6)]
         configuration = Configuration(
             poses[0], poses[1], (poses[2], poses[3]), (poses[4], poses[5])
         )
@@ -241,14 +303,10 @@ class ReducedPlough(EngineInputs):
             time = index * step
             if on_step is not None and not on_step(self.state(time)):
                 return None
-            result = self.integrator.advance(self._state, time, step)
-            if result is None:
+            if not self._advance(time, step):
                 return (
                     f"engine stopped: Newton did not converge at t = {time:.4f} s even on "
-                    f"sub-steps of {step / 2**6:.2e} s"
+                    f"sub-steps of {step / 2**MAXIMUM_HALVINGS:.2e} s"
                 )
-            self._state = result
             self.time = (index + 1) * step
-            # the last residual of an accepted step is at the accepted state
-            self._reactions = self._joint_reactions(result.accelerations)
         return None

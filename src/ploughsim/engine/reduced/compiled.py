@@ -1,0 +1,40 @@
+"""The decorator of the compiled engine: numba ``njit`` cached in a folder of its own.
+
+numba keys a cached function on its own source file only, not on the functions it calls
+from other modules (see :mod:`ploughsim.laws.compiled`). The engine's functions call one
+another across this package and call the laws, so their cache folder is named by a digest
+of every module of both packages (and numba's version): any edit of either starts a fresh
+cache. The folder is set only while each function is decorated (numba reads it then), so
+the laws keep theirs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+import numba
+
+import ploughsim.laws.compiled as laws_compiled
+
+
+def _cache_folder() -> str:
+    digest = hashlib.sha256(numba.__version__.encode())
+    here = Path(__file__).parent
+    for source in sorted([*here.glob("*.py"), *Path(laws_compiled.__file__).parent.glob("*.py")]):
+        digest.update(source.name.encode())
+        digest.update(source.read_bytes())
+    return str(Path(numba.config.CACHE_DIR).parent / f"engine-{digest.hexdigest()[:16]}")
+
+
+_FOLDER = _cache_folder()
+
+
+def compiled(function):
+    """``numba.njit(cache=True, fastmath=False, nogil=True)`` with the engine's cache folder."""
+    previous = numba.config.CACHE_DIR
+    numba.config.CACHE_DIR = _FOLDER
+    try:
+        return numba.njit(cache=True, fastmath=False, nogil=True)(function)
+    finally:
+        numba.config.CACHE_DIR = previous

@@ -1,0 +1,345 @@
+"""All loads on the six bodies in one compiled call, from the compiled laws of ploughsim.laws.
+
+The same laws, in the same order, as :func:`ploughsim.model.loads.evaluate_loads` (which
+the recorder and the steady solver use), for the cases every law has a compiled form:
+a seabed with a compiled terrain table, a sand or clay share law and a straight elastic
+towline (:func:`compiled_case` says whether a model is one; other models run the engine
+with :func:`~ploughsim.model.loads.evaluate_loads` as their load function). Loads are
+forces at each body's reference point and torques about it, world axes [N, N m].
+
+``laws`` packs the models' parameters as plain floats, in the order of the ``LAW_*``
+indices below (:func:`law_parameters` builds it).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ploughsim.engine.reduced.compiled import compiled
+from ploughsim.laws.contact import body_points_contact
+from ploughsim.laws.mechanism import apply_point_force, apply_weights, two_pin_cylinder
+from ploughsim.laws.share import share_force_law
+from ploughsim.laws.soil import clay_share_law, sand_share_law
+from ploughsim.laws.stops import pitch_stop_law
+from ploughsim.laws.terrain import terrain_point
+from ploughsim.laws.towline import elastic_tension_law
+from ploughsim.laws.trench import trench_floor_law
+
+# indices into the ``laws`` vector
+SHOE_STIFFNESS, SHOE_DAMPING, SHOE_FRICTION_ALONG, SHOE_FRICTION_ACROSS = 0, 1, 2, 3
+HAS_STOPS, STOP_MINIMUM, STOP_MAXIMUM, STOP_STIFFNESS, STOP_DAMPING = 4, 5, 6, 7, 8
+HEEL_STIFFNESS, HEEL_DAMPING, HEEL_FRICTION, PENETRATION_ANGLE = 9, 10, 11, 12
+DEPTH_STIFFNESS, DEPTH_DAMPING, STEERING_STIFFNESS, STEERING_DAMPING = 13, 14, 15, 16
+SOIL_KIND, SOIL_PARAMETERS = 17, 18  # then 8 soil parameters
+LAW_COUNT = 26
+SAND, CLAY = 0.0, 1.0
+# indices into the per-step ``line`` vector: stiffness EA/L0, L0, damping, payout rate
+LINE_STIFFNESS, LINE_LENGTH, LINE_DAMPING, LINE_PAYOUT = 0, 1, 2, 3
+
+_NO_HEIGHTS = np.zeros(0)
+_NO_NORMALS = np.zeros((0, 3))
+
+
+def compiled_case(model) -> bool:
+    """Whether every law of ``model`` has a compiled form the engine can call per step."""
+    from ploughsim.model.soil import ClayUndrainedModel, SandCathieWintgensModel
+    from ploughsim.model.towline import ElasticTowline
+
+    seabed = model.heel_and_share.seabed
+    return (
+        seabed.table.shape[0] > 0
+        and type(model.heel_and_share.soil) in (SandCathieWintgensModel, ClayUndrainedModel)
+        and type(model.towline) is ElasticTowline
+        and len({len(shoe.points_local) for shoe in model.shoes}) == 1
+    )
+
+
+def law_parameters(model) -> np.ndarray:
+    """The ``laws`` vector of a model for which :func:`compiled_case` holds."""
+    from ploughsim.model.soil import SandCathieWintgensModel
+
+    laws = np.zeros(LAW_COUNT)
+    shoe = model.shoes[0]
+    count = len(shoe.points_local)
+    laws[SHOE_STIFFNESS] = shoe.stiffness / count
+    laws[SHOE_DAMPING] = shoe.damping / count
+    laws[SHOE_FRICTION_ALONG] = shoe.friction_along
+    laws[SHOE_FRICTION_ACROSS] = shoe.friction_across
+    stops = model.shoe_stops
+    if stops is not None:
+        laws[HAS_STOPS] = 1.0
+        laws[STOP_MINIMUM : STOP_DAMPING + 1] = (
+            stops.minimum,
+            stops.maximum,
+            stops.stiffness,
+            stops.damping,
+        )
+    heel = model.heel_and_share
+    heel_count = len(heel.heel_points_local)
+    laws[HEEL_STIFFNESS] = heel.heel_stiffness / heel_count
+    laws[HEEL_DAMPING] = heel.heel_damping / heel_count
+    laws[HEEL_FRICTION] = heel.heel_friction
+    laws[PENETRATION_ANGLE] = heel.penetration_angle
+    laws[DEPTH_STIFFNESS] = model.depth_cylinder.stiffness
+    laws[DEPTH_DAMPING] = model.depth_cylinder.damping
+    laws[STEERING_STIFFNESS] = model.steering_cylinder.stiffness
+    laws[STEERING_DAMPING] = model.steering_cylinder.damping
+    soil = heel.soil
+    if isinstance(soil, SandCathieWintgensModel):
+        laws[SOIL_KIND] = SAND
+        values = (
+            soil.unit_weight,
+            soil.static_coefficient,
+            soil.rate_coefficient,
+            soil.cavitation_coefficient,
+            soil.permeability,
+            soil.water_depth,
+            soil.vertical_force_ratio,
+            soil.lateral_resistance_ratio,
+        )
+    else:
+        laws[SOIL_KIND] = CLAY
+        values = (
+            soil.undrained_shear_strength,
+            soil.clay_coefficient,
+            soil.rate_factor_per_log_cycle,
+            soil.reference_velocity,
+            soil.vertical_force_ratio,
+            soil.lateral_resistance_ratio,
+            0.0,
+            0.0,
+        )
+    laws[SOIL_PARAMETERS : SOIL_PARAMETERS + 8] = values
+    return laws
+
+
+@compiled
+def plough_loads(
+    positions,
+    rotations,
+    velocities,
+    angular_velocities,
+    model_arrays,
+    laws,
+    terrain,
+    trench,
+    trench_count,
+    trench_slope,
+    commands,
+    line,
+    vessel_position,
+    vessel_velocity,
+):
+    """Force (6, 3) and torque (6, 3) on every body, world axes [N, N m].
+
+    Parameters
+    ----------
+    positions, rotations, velocities, angular_velocities
+        The six bodies' reference points (from the tree kinematics).
+    model_arrays
+        Tuple (centres of gravity (6, 3), submerged weights (6,), shoe points (2, n, 3)
+        shoe local, heel points (m, 3) body local, tow point (3,), depth-cylinder frame
+        pins (2, 3), depth-cylinder arm pins (2, 3), steering-cylinder body pins (2, 3),
+        steering-cylinder frame pins (2, 3)) [m, N].
+    laws
+        The law parameters (:func:`law_parameters`).
+    terrain
+        The seabed's compiled table (:mod:`ploughsim.laws.terrain`).
+    trench, trench_count, trench_slope
+        The trench stations (4, capacity): x, floor z, tip y, cross slope, of which the
+        first ``trench_count`` hold, and the slope behind the first
+        (:class:`ploughsim.model.trench.TrenchProfile`).
+    commands
+        Depth-cylinder commands (port, starboard), steering commands (port, starboard) [m].
+    line
+        The elastic line (``LINE_*`` indices).
+    vessel_position, vessel_velocity
+        The vessel tow point [m, m/s].
+    """
+    (
+        centres_of_gravity,
+        weights,
+        shoe_points,
+        heel_points,
+        tow_point,
+        depth_frame_pins,
+        depth_arm_pins,
+        steering_body_pins,
+        steering_frame_pins,
+    ) = model_arrays
+    force = np.zeros((6, 3))
+    torque = np.zeros((6, 3))
+    apply_weights(positions, rotations, centres_of_gravity, weights, force, torque)
+    for side in range(2):
+        arm, shoe = 2 + side, 4 + side
+        out = body_points_contact(
+            shoe_points[side],
+            positions[shoe],
+            rotations[shoe],
+            velocities[shoe],
+            angular_velocities[shoe],
+            terrain,
+            _NO_HEIGHTS,
+            _NO_NORMALS,
+            laws[SHOE_STIFFNESS],
+            laws[SHOE_DAMPING],
+            laws[SHOE_FRICTION_ALONG],
+            laws[SHOE_FRICTION_ACROSS],
+        )
+        for axis in range(3):
+            force[shoe, axis] += out[axis]
+            torque[shoe, axis] += out[3 + axis]
+        if laws[HAS_STOPS] != 0.0:
+            relative = rotations[arm].T @ rotations[shoe]
+            pitch = math.atan2(relative[0, 2], relative[0, 0])
+            pin_axis = rotations[arm][:, 1]
+            rate = 0.0
+            for axis in range(3):
+                rate += (angular_velocities[shoe, axis] - angular_velocities[arm, axis]) * (
+                    pin_axis[axis]
+                )
+            stop_torque = pitch_stop_law(
+                pitch,
+                rate,
+                laws[STOP_MINIMUM],
+                laws[STOP_MAXIMUM],
+                laws[STOP_STIFFNESS],
+                laws[STOP_DAMPING],
+            )[0]
+            for axis in range(3):
+                torque[shoe, axis] += stop_torque * pin_axis[axis]
+                torque[arm, axis] -= stop_torque * pin_axis[axis]
+
+    # heel on the trench floor, share in the soil (the body's reference point is the tip)
+    tip, rotation = positions[0], rotations[0]
+    heights = np.empty(heel_points.shape[0])
+    for index in range(heel_points.shape[0]):
+        world = tip + rotation @ heel_points[index]
+        heights[index] = trench_floor_law(
+            trench[0],
+            trench[1],
+            trench[2],
+            trench[3],
+            trench_count,
+            trench_slope,
+            world[0],
+            world[1],
+            True,
+        )
+    out = body_points_contact(
+        heel_points,
+        tip,
+        rotation,
+        velocities[0],
+        angular_velocities[0],
+        terrain,
+        heights,
+        _NO_NORMALS,
+        laws[HEEL_STIFFNESS],
+        laws[HEEL_DAMPING],
+        laws[HEEL_FRICTION],
+        laws[HEEL_FRICTION],
+    )
+    for axis in range(3):
+        force[0, axis] += out[axis]
+        torque[0, axis] += out[3 + axis]
+    depth = terrain_point(terrain, tip[0], tip[1])[0] - tip[2]
+    heading_x, heading_y = rotation[0, 0], rotation[1, 0]
+    heading = math.sqrt(heading_x * heading_x + heading_y * heading_y)
+    forward_speed = (velocities[0, 0] * heading_x + velocities[0, 1] * heading_y) / heading
+    p = laws[SOIL_PARAMETERS : SOIL_PARAMETERS + 8]
+    if laws[SOIL_KIND] == SAND:
+        static, rate_term, vertical, lateral = sand_share_law(
+            depth, forward_speed, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
+        )
+    else:
+        static, rate_term, vertical, lateral = clay_share_law(
+            depth, forward_speed, p[0], p[1], p[2], p[3], p[4], p[5]
+        )
+    share = share_force_law(
+        rotation,
+        velocities[0],
+        angular_velocities[0],
+        depth,
+        static + rate_term,
+        lateral,
+        vertical,
+        False,
+        0.0,
+        0.0,
+        laws[PENETRATION_ANGLE],
+    )
+    for axis in range(3):
+        force[0, axis] += share[axis]
+        torque[0, axis] += share[3 + axis]
+
+    for side in range(2):
+        two_pin_cylinder(
+            positions,
+            rotations,
+            velocities,
+            angular_velocities,
+            1,
+            depth_frame_pins[side],
+            2 + side,
+            depth_arm_pins[side],
+            laws[DEPTH_STIFFNESS],
+            laws[DEPTH_DAMPING],
+            commands[side],
+            force,
+            torque,
+        )
+    for side in range(2):
+        two_pin_cylinder(
+            positions,
+            rotations,
+            velocities,
+            angular_velocities,
+            0,
+            steering_body_pins[side],
+            1,
+            steering_frame_pins[side],
+            laws[STEERING_STIFFNESS],
+            laws[STEERING_DAMPING],
+            commands[2 + side],
+            force,
+            torque,
+        )
+
+    bridle_arm = rotation @ tow_point
+    bridle = tip + bridle_arm
+    omega = angular_velocities[0]
+    bridle_velocity = np.empty(3)
+    bridle_velocity[0] = velocities[0, 0] + omega[1] * bridle_arm[2] - omega[2] * bridle_arm[1]
+    bridle_velocity[1] = velocities[0, 1] + omega[2] * bridle_arm[0] - omega[0] * bridle_arm[2]
+    bridle_velocity[2] = velocities[0, 2] + omega[0] * bridle_arm[1] - omega[1] * bridle_arm[0]
+    chord = vessel_position - bridle
+    closing = vessel_velocity - bridle_velocity
+    tension, distance, _ = elastic_tension_law(
+        chord[0],
+        chord[1],
+        chord[2],
+        closing[0],
+        closing[1],
+        closing[2],
+        line[LINE_STIFFNESS],
+        line[LINE_LENGTH],
+        line[LINE_DAMPING],
+        line[LINE_PAYOUT],
+    )
+    if tension > 0.0:
+        apply_point_force(
+            force,
+            torque,
+            positions,
+            0,
+            bridle[0],
+            bridle[1],
+            bridle[2],
+            tension * chord[0] / distance,
+            tension * chord[1] / distance,
+            tension * chord[2] / distance,
+        )
+    return force, torque
