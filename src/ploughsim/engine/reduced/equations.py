@@ -67,48 +67,34 @@ ANCESTORS[3, 8] = ANCESTORS[5, 8] = ANCESTORS[5, 10] = True
 
 
 @compiled
-def _rotation_y(angle):
-    c, s = math.cos(angle), math.sin(angle)
-    rotation = np.zeros((3, 3))
-    rotation[0, 0] = c
-    rotation[0, 2] = s
-    rotation[1, 1] = 1.0
-    rotation[2, 0] = -s
-    rotation[2, 2] = c
-    return rotation
+def _cross(a0, a1, a2, b0, b1, b2):
+    # a tuple, not an array: no allocation in the inner loops
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
 @compiled
-def _rotation_z(angle):
+def _turn(rotation, axis, angle, out):
+    """out = rotation @ R_axis(angle) for axis 0 (x), 1 (y) or 2 (z)."""
     c, s = math.cos(angle), math.sin(angle)
-    rotation = np.zeros((3, 3))
-    rotation[0, 0] = c
-    rotation[0, 1] = -s
-    rotation[1, 0] = s
-    rotation[1, 1] = c
-    rotation[2, 2] = 1.0
-    return rotation
+    for row in range(3):
+        r0, r1, r2 = rotation[row, 0], rotation[row, 1], rotation[row, 2]
+        if axis == 0:
+            out[row, 0], out[row, 1], out[row, 2] = r0, r1 * c + r2 * s, -r1 * s + r2 * c
+        elif axis == 1:
+            out[row, 0], out[row, 1], out[row, 2] = r0 * c - r2 * s, r1, r0 * s + r2 * c
+        else:
+            out[row, 0], out[row, 1], out[row, 2] = r0 * c + r1 * s, -r0 * s + r1 * c, r2
 
 
 @compiled
-def _rotation_x(angle):
-    c, s = math.cos(angle), math.sin(angle)
-    rotation = np.zeros((3, 3))
-    rotation[0, 0] = 1.0
-    rotation[1, 1] = c
-    rotation[1, 2] = -s
-    rotation[2, 1] = s
-    rotation[2, 2] = c
-    return rotation
-
-
-@compiled
-def _cross(a, b):
-    out = np.empty(3)
-    out[0] = a[1] * b[2] - a[2] * b[1]
-    out[1] = a[2] * b[0] - a[0] * b[2]
-    out[2] = a[0] * b[1] - a[1] * b[0]
-    return out
+def _place(positions, rotations, parent, child, local):
+    """positions[child] = positions[parent] + rotations[parent] @ local."""
+    for row in range(3):
+        positions[child, row] = positions[parent, row] + (
+            rotations[parent, row, 0] * local[0]
+            + rotations[parent, row, 1] * local[1]
+            + rotations[parent, row, 2] * local[2]
+        )
 
 
 @compiled
@@ -135,72 +121,129 @@ def tree_kinematics(q, rates, ancestors, pivot, hinges, pins):
     """
     positions = np.zeros((6, 3))
     rotations = np.zeros((6, 3, 3))
-    yaw_rotation = _rotation_z(q[5])
-    rotations[0] = yaw_rotation @ _rotation_y(-q[4]) @ _rotation_x(q[3])
-    positions[0] = q[:3]
-    rotations[1] = rotations[0] @ _rotation_z(q[6])
-    positions[1] = positions[0] + rotations[0] @ pivot
+    work = np.zeros((3, 3))
+    yaw_rotation = np.eye(3)
+    _turn(np.eye(3), 2, q[5], yaw_rotation)
+    _turn(yaw_rotation, 1, -q[4], work)
+    _turn(work, 0, q[3], rotations[0])
+    positions[0, 0], positions[0, 1], positions[0, 2] = q[0], q[1], q[2]
+    _turn(rotations[0], 2, q[6], rotations[1])
+    _place(positions, rotations, 0, 1, pivot)
     for side in range(2):
         arm, shoe = 2 + side, 4 + side
-        rotations[arm] = rotations[1] @ _rotation_y(q[7 + side])
-        positions[arm] = positions[1] + rotations[1] @ hinges[side]
-        rotations[shoe] = rotations[arm] @ _rotation_y(q[9 + side])
-        positions[shoe] = positions[arm] + rotations[arm] @ pins[side]
+        _turn(rotations[1], 1, q[7 + side], rotations[arm])
+        _place(positions, rotations, 1, arm, hinges[side])
+        _turn(rotations[arm], 1, q[9 + side], rotations[shoe])
+        _place(positions, rotations, arm, shoe, pins[side])
 
-    # axis a_k, origin body (whose reference point is o_k) and carrier angular velocity
+    # axis a_k of each rotational coordinate, and the body whose reference point is o_k
     axes = np.zeros((11, 3))
     origin_body = np.zeros(11, dtype=np.int64)
-    axes[3] = rotations[0][:, 0]
+    for row in range(3):
+        axes[3, row] = rotations[0, row, 0]
+        axes[6, row] = rotations[0, row, 2]
+        for side in range(2):
+            axes[7 + side, row] = rotations[1, row, 1]
+            axes[9 + side, row] = rotations[2 + side, row, 1]
     axes[4, 0] = -yaw_rotation[0, 1]
     axes[4, 1] = -yaw_rotation[1, 1]
     axes[5, 2] = 1.0
-    axes[6] = rotations[0][:, 2]
     origin_body[6] = 1
     for side in range(2):
-        axes[7 + side] = rotations[1][:, 1]
         origin_body[7 + side] = 2 + side
-        axes[9 + side] = rotations[2 + side][:, 1]
         origin_body[9 + side] = 4 + side
 
     jacobians = np.zeros((6, 6, 11))
-    for body in range(6):
-        for k in range(3):
-            jacobians[body, k, k] = 1.0
-        for k in range(3, 11):
-            if ancestors[body, k]:
-                arm_vector = positions[body] - positions[origin_body[k]]
-                jacobians[body, 0:3, k] = _cross(axes[k], arm_vector)
-                jacobians[body, 3:6, k] = axes[k]
     velocities = np.zeros((6, 3))
     angular_velocities = np.zeros((6, 3))
     for body in range(6):
-        motion = jacobians[body] @ rates
-        velocities[body] = motion[:3]
-        angular_velocities[body] = motion[3:]
+        for k in range(3):
+            jacobians[body, k, k] = 1.0
+            velocities[body, k] = rates[k]
+        for k in range(3, 11):
+            if ancestors[body, k]:
+                origin = origin_body[k]
+                linear = _cross(
+                    axes[k, 0],
+                    axes[k, 1],
+                    axes[k, 2],
+                    positions[body, 0] - positions[origin, 0],
+                    positions[body, 1] - positions[origin, 1],
+                    positions[body, 2] - positions[origin, 2],
+                )
+                for row in range(3):
+                    jacobians[body, row, k] = linear[row]
+                    jacobians[body, 3 + row, k] = axes[k, row]
+                    velocities[body, row] += linear[row] * rates[k]
+                    angular_velocities[body, row] += axes[k, row] * rates[k]
 
+    # carrier angular velocity of each axis, and the axes' rates a_k' = w_c x a_k
     carriers = np.zeros((11, 3))
-    carriers[3] = rates[5] * axes[5] + rates[4] * axes[4]
-    carriers[4] = rates[5] * axes[5]
-    carriers[6] = angular_velocities[0]
-    for side in range(2):
-        carriers[7 + side] = angular_velocities[1]
-        carriers[9 + side] = angular_velocities[2 + side]
+    for row in range(3):
+        carriers[3, row] = rates[5] * axes[5, row] + rates[4] * axes[4, row]
+        carriers[4, row] = rates[5] * axes[5, row]
+        carriers[6, row] = angular_velocities[0, row]
+        for side in range(2):
+            carriers[7 + side, row] = angular_velocities[1, row]
+            carriers[9 + side, row] = angular_velocities[2 + side, row]
     axis_rates = np.zeros((11, 3))
     for k in range(3, 11):
-        axis_rates[k] = _cross(carriers[k], axes[k])
+        turned = _cross(
+            carriers[k, 0], carriers[k, 1], carriers[k, 2], axes[k, 0], axes[k, 1], axes[k, 2]
+        )
+        for row in range(3):
+            axis_rates[k, row] = turned[row]
 
     bias = np.zeros((6, 6))
     for body in range(6):
         for k in range(3, 11):
             if ancestors[body, k] and rates[k] != 0.0:
                 origin = origin_body[k]
-                arm_vector = positions[body] - positions[origin]
-                relative = velocities[body] - velocities[origin]
-                bias[body, 0:3] += rates[k] * (
-                    _cross(axis_rates[k], arm_vector) + _cross(axes[k], relative)
+                arm = (
+                    positions[body, 0] - positions[origin, 0],
+                    positions[body, 1] - positions[origin, 1],
+                    positions[body, 2] - positions[origin, 2],
                 )
-                bias[body, 3:6] += rates[k] * axis_rates[k]
+                relative = (
+                    velocities[body, 0] - velocities[origin, 0],
+                    velocities[body, 1] - velocities[origin, 1],
+                    velocities[body, 2] - velocities[origin, 2],
+                )
+                first = _cross(
+                    axis_rates[k, 0], axis_rates[k, 1], axis_rates[k, 2], arm[0], arm[1], arm[2]
+                )
+                second = _cross(
+                    axes[k, 0],
+                    axes[k, 1],
+                    axes[k, 2],
+                    relative[0],
+                    relative[1],
+                    relative[2],
+                )
+                for row in range(3):
+                    bias[body, row] += rates[k] * (first[row] + second[row])
+                    bias[body, 3 + row] += rates[k] * axis_rates[k, row]
     return positions, rotations, jacobians, velocities, angular_velocities, bias
+
+
+@compiled
+def _centre_of_gravity_terms(rotation, jacobian, omega, bias, local):
+    """Lever R c (3,), CG Jacobian (3, 11) and the CG's bias acceleration (3,)."""
+    lever = rotation @ local
+    cg_jacobian = np.empty((3, jacobian.shape[1]))
+    for k in range(jacobian.shape[1]):
+        turned = _cross(
+            jacobian[3, k], jacobian[4, k], jacobian[5, k], lever[0], lever[1], lever[2]
+        )
+        for row in range(3):
+            cg_jacobian[row, k] = jacobian[row, k] + turned[row]
+    spin = _cross(omega[0], omega[1], omega[2], lever[0], lever[1], lever[2])
+    centripetal = _cross(omega[0], omega[1], omega[2], spin[0], spin[1], spin[2])
+    tangential = _cross(bias[3], bias[4], bias[5], lever[0], lever[1], lever[2])
+    cg_bias = np.empty(3)
+    for row in range(3):
+        cg_bias[row] = bias[row] + tangential[row] + centripetal[row]
+    return lever, cg_jacobian, cg_bias
 
 
 @compiled
@@ -220,38 +263,59 @@ def mass_matrix_and_bias(
     inertias : ndarray (6, 3, 3)
         Inertia tensors about the CGs, local axes [kg m2].
     """
-    mass_matrix = np.zeros((11, 11))
-    velocity_forces = np.zeros(11)
+    size = jacobians.shape[2]
+    mass_matrix = np.zeros((size, size))
+    velocity_forces = np.zeros(size)
     for body in range(6):
         rotation = rotations[body]
-        lever = rotation @ centres_of_gravity[body]
+        jacobian = jacobians[body]
         omega = angular_velocities[body]
-        linear = np.ascontiguousarray(jacobians[body, 0:3, :])
-        angular = np.ascontiguousarray(jacobians[body, 3:6, :])
-        # v_cg = v_p + omega x r  ->  J_c = J_p - [r]x J_omega
-        cg_jacobian = linear.copy()
-        for k in range(11):
-            cg_jacobian[:, k] -= _cross(lever, angular[:, k])
-        angular_bias = bias[body, 3:6]
-        cg_bias = (
-            bias[body, 0:3] + _cross(angular_bias, lever) + _cross(omega, _cross(omega, lever))
+        _, cg_jacobian, cg_bias = _centre_of_gravity_terms(
+            rotation, jacobian, omega, bias[body], centres_of_gravity[body]
         )
         world_inertia = rotation @ inertias[body] @ rotation.T
-        mass_matrix += masses[body] * (cg_jacobian.T @ cg_jacobian)
-        mass_matrix += angular.T @ (world_inertia @ angular)
+        # I J_omega (3, 11) and the inertial torque I alpha_bias + w x I w
+        weighted = np.zeros((3, size))
+        for row in range(3):
+            for k in range(size):
+                weighted[row, k] = (
+                    world_inertia[row, 0] * jacobian[3, k]
+                    + world_inertia[row, 1] * jacobian[4, k]
+                    + world_inertia[row, 2] * jacobian[5, k]
+                )
         spin = world_inertia @ omega
-        velocity_forces += masses[body] * (cg_jacobian.T @ cg_bias)
-        velocity_forces += angular.T @ (world_inertia @ angular_bias + _cross(omega, spin))
+        gyroscopic = _cross(omega[0], omega[1], omega[2], spin[0], spin[1], spin[2])
+        inertial_torque = world_inertia @ bias[body, 3:6]
+        mass = masses[body]
+        for i in range(size):
+            if jacobian[3, i] == 0.0 and jacobian[4, i] == 0.0 and jacobian[5, i] == 0.0:
+                if cg_jacobian[0, i] == 0.0 and cg_jacobian[1, i] == 0.0:
+                    if cg_jacobian[2, i] == 0.0:
+                        continue  # coordinate i does not move this body
+            for j in range(size):
+                total = 0.0
+                for row in range(3):
+                    total += mass * cg_jacobian[row, i] * cg_jacobian[row, j]
+                    total += jacobian[3 + row, i] * weighted[row, j]
+                mass_matrix[i, j] += total
+            force = 0.0
+            for row in range(3):
+                force += mass * cg_jacobian[row, i] * cg_bias[row]
+                force += jacobian[3 + row, i] * (inertial_torque[row] + gyroscopic[row])
+            velocity_forces[i] += force
     return mass_matrix, velocity_forces
 
 
 @compiled
 def generalised_forces(jacobians, forces, torques):
     """Q = sum_b J_p,b^T F_b + J_omega,b^T T_b (11,) [N, N m] from world loads at the points."""
-    total = np.zeros(11)
+    size = jacobians.shape[2]
+    total = np.zeros(size)
     for body in range(6):
-        total += jacobians[body, 0:3, :].T @ forces[body]
-        total += jacobians[body, 3:6, :].T @ torques[body]
+        for k in range(size):
+            for row in range(3):
+                total[k] += jacobians[body, row, k] * forces[body, row]
+                total[k] += jacobians[body, 3 + row, k] * torques[body, row]
     return total
 
 
@@ -262,16 +326,14 @@ def centre_of_gravity_accelerations(
     """Linear acceleration of every CG (6, 3) [m/s2] for the coordinate accelerations."""
     result = np.zeros((6, 3))
     for body in range(6):
-        lever = rotations[body] @ centres_of_gravity[body]
-        omega = angular_velocities[body]
-        motion = jacobians[body] @ accelerations
-        angular_acceleration = motion[3:] + bias[body, 3:6]
-        result[body] = (
-            motion[:3]
-            + bias[body, 0:3]
-            + _cross(angular_acceleration, lever)
-            + _cross(omega, _cross(omega, lever))
+        _, cg_jacobian, cg_bias = _centre_of_gravity_terms(
+            rotations[body],
+            jacobians[body],
+            angular_velocities[body],
+            bias[body],
+            centres_of_gravity[body],
         )
+        result[body] = cg_jacobian @ accelerations + cg_bias
     return result
 
 

@@ -1,0 +1,184 @@
+"""Real-time factors of the compiled engine (``solver.engine = "compiled"``) against Exudyn.
+
+The cases are those of benchmarks/speed.py (flat sand; sandwaves with the 40 m x 1 m
+train from x = 6 m): three contact points per shoe, pivoting shoes, the steering frame,
+the heel on the cut trench, an elastic towline. For each case and step, in one run:
+
+- the Exudyn path's full run (``ploughsim.simulate``, the reference engine);
+- the compiled engine's full run, split into the compiled steps and the Python between
+  steps (the co-simulation step and recorder, which still run in Python per step);
+- the compiled engine bare: the same engine and start with no Python between steps
+  (``run(None)``), the floor the engine itself sets;
+- a profile of the compiled step: the share of its time in the force laws (the
+  ``plough_loads`` kernel, timed in a compiled loop at the run's end state, times the
+  number of evaluations), the rest being the step solve (kinematics, mass matrix, Newton).
+
+Wall times; the load average is printed before and after (the machine is shared).
+
+    NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/compiled_engine_speed.py [seconds]
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+import numba
+import numpy as np
+
+import ploughsim
+from ploughsim.engine.reduced import ReducedPlough
+from ploughsim.engine.reduced.compiled_step import residual
+from ploughsim.engine.reduced.equations import tree_kinematics
+from ploughsim.engine.reduced.plough import ReducedPlough as _Engine
+from ploughsim.engine.reduced.plough_loads import plough_loads
+
+SANDWAVES = [{"wavelength": 40.0, "height": 1.0, "asymmetry": 0.6, "start": 6.0, "taper": 10.0}]
+CASES = {
+    "flat sand": ("examples/flat_sand.toml", {}),
+    "sandwaves": ("examples/sandwaves.toml", {"seabed.sandwaves": SANDWAVES}),
+}
+STEPS = (0.01, 0.02)
+
+
+def load() -> str:
+    one, five, _ = os.getloadavg()
+    return f"load average {one:.2f} (1 min), {five:.2f} (5 min) on {os.cpu_count()} cores"
+
+
+class Timings:
+    """Engines made by ``simulate`` and the time spent in their steps."""
+
+    def __init__(self):
+        self.engines: list[ReducedPlough] = []
+        self.advance = 0.0
+        self.bare = False
+
+    def install(self) -> None:
+        timings = self
+        run, advance = _Engine.run, _Engine._advance
+
+        def timed_run(engine, on_step):
+            timings.engines.append(engine)
+            return run(engine, None if timings.bare else on_step)
+
+        def timed_advance(engine, time_now, step):
+            start = time.perf_counter()
+            try:
+                return advance(engine, time_now, step)
+            finally:
+                timings.advance += time.perf_counter() - start
+
+        _Engine.run, _Engine._advance = timed_run, timed_advance
+
+
+@numba.njit(cache=False)
+def _repeat_residual(system, inputs, state, time_now, count):
+    total = 0.0
+    for _ in range(count):
+        total += residual(system, inputs, state[0], state[1], state[2], time_now)[0][0]
+    return total
+
+
+@numba.njit(cache=False)
+def _repeat_loads(system, inputs, state, count):
+    ancestors, pivot, hinges, pins, _, _, _, _, arrays, laws, terrain = system
+    trench, trench_count, trench_slope, commands, line, vessel_states, _ = inputs
+    positions, rotations, _, velocities, angular_velocities, _ = tree_kinematics(
+        state[0], state[1], ancestors, pivot, hinges, pins
+    )
+    total = 0.0
+    for _ in range(count):
+        force = plough_loads(
+            positions,
+            rotations,
+            velocities,
+            angular_velocities,
+            arrays,
+            laws,
+            terrain,
+            trench,
+            trench_count,
+            trench_slope,
+            commands,
+            line,
+            vessel_states[0],
+            vessel_states[1],
+        )[0]
+        total += force[0, 0]
+    return total
+
+
+def evaluation_seconds(engine: ReducedPlough) -> tuple[float, float]:
+    """Wall times of one residual and of its loads alone, in a compiled loop [s]."""
+    state = np.array([engine._state.q, engine._state.rates, engine._state.accelerations])
+    inputs = engine._step_inputs(engine.time, engine.settings.time_step)
+    count = 20000
+    _repeat_residual(engine._system, inputs, state, engine.time, 10)
+    start = time.perf_counter()
+    _repeat_residual(engine._system, inputs, state, engine.time, count)
+    whole = (time.perf_counter() - start) / count
+    _repeat_loads(engine._system, inputs, state, 10)
+    start = time.perf_counter()
+    _repeat_loads(engine._system, inputs, state, count)
+    return whole, (time.perf_counter() - start) / count
+
+
+def main(duration: float = 60.0) -> None:
+    print(f"simulated {duration:g} s per case; {load()}")
+    timings = Timings()
+    timings.install()
+    header = f"{'case':<11}{'step':>6}  {'path':<34}{'wall s':>8}{'x real':>9}"
+    print(header)
+    for name, (deck, changes) in CASES.items():
+        scenario = ploughsim.load_scenario(deck).with_changes(
+            {**changes, "solver.duration": f"{duration} s"}
+        )
+        for step in STEPS:
+            case = scenario.with_changes({"solver.time_step": f"{step} s"})
+            compiled = case.with_changes({"solver.engine": "compiled"})
+            ploughsim.simulate(compiled.with_changes({"solver.duration": "0.1 s"}))  # warm
+            start = time.perf_counter()
+            ploughsim.simulate(case)
+            exudyn = time.perf_counter() - start
+            timings.advance, timings.bare = 0.0, False
+            start = time.perf_counter()
+            ploughsim.simulate(compiled)
+            full = time.perf_counter() - start
+            engine = timings.engines[-1]
+            in_steps = timings.advance
+            work = engine.work.copy()
+            timings.advance, timings.bare = 0.0, True
+            ploughsim.simulate(compiled)
+            bare = timings.advance
+            per_residual, per_loads = evaluation_seconds(engine)
+            label = f"{name:<11}{step * 1e3:>4.0f}ms  "
+            rows = (
+                ("exudyn, full run", exudyn),
+                ("compiled, full run", full),
+                ("compiled, steps within the run", in_steps),
+                ("compiled, bare (no Python per step)", bare),
+            )
+            for path, seconds in rows:
+                print(f"{label}{path:<34}{seconds:>8.3f}{duration / seconds:>9.0f}")
+            steps, substeps, iterations, matrices, evaluations = (int(v) for v in work)
+            print(
+                f"{'':<19}work: {steps} steps, {substeps} sub-steps, "
+                f"{iterations / max(steps, 1):.2f} Newton iterations a step, {matrices} matrices,"
+                f" {evaluations} residuals of {per_residual * 1e6:.2f} us (laws"
+                f" {per_loads * 1e6:.2f} us)"
+            )
+            print(
+                f"{'':<19}share of the bare engine's time: laws"
+                f" {100 * evaluations * per_loads / bare:.0f} %, rest of the residuals"
+                f" {100 * evaluations * (per_residual - per_loads) / bare:.0f} %, Newton,"
+                f" call and copies {100 * (1 - evaluations * per_residual / bare):.0f} %;"
+                f" of the full run: Python between steps (co-simulation, recorder)"
+                f" {100 * (full - in_steps) / full:.0f} %"
+            )
+    print(load())
+
+
+if __name__ == "__main__":
+    main(float(sys.argv[1]) if len(sys.argv) > 1 else 60.0)
