@@ -29,10 +29,9 @@ import numpy as np
 
 import ploughsim
 from ploughsim.engine.reduced import ReducedPlough
-from ploughsim.engine.reduced.compiled_step import residual
+from ploughsim.engine.reduced.compiled_step import residual, step_loads
 from ploughsim.engine.reduced.equations import tree_kinematics
 from ploughsim.engine.reduced.plough import ReducedPlough as _Engine
-from ploughsim.engine.reduced.plough_loads import plough_loads
 
 SANDWAVES = [{"wavelength": 40.0, "height": 1.0, "asymmetry": 0.6, "start": 6.0, "taper": 10.0}]
 CASES = {
@@ -82,31 +81,11 @@ def _repeat_residual(system, inputs, state, time_now, count):
 
 
 @numba.njit(cache=False)
-def _repeat_loads(system, inputs, state, count):
-    ancestors, pivot, hinges, pins, _, _, _, _, arrays, laws, terrain = system
-    trench, trench_count, trench_slope, commands, line, vessel_states, _ = inputs
-    positions, rotations, _, velocities, angular_velocities, _ = tree_kinematics(
-        state[0], state[1], ancestors, pivot, hinges, pins
-    )
+def _repeat_loads(system, inputs, state, time_now, count):
+    kinematics = tree_kinematics(state[0], state[1], *system[:4])
     total = 0.0
     for _ in range(count):
-        force = plough_loads(
-            positions,
-            rotations,
-            velocities,
-            angular_velocities,
-            arrays,
-            laws,
-            terrain,
-            trench,
-            trench_count,
-            trench_slope,
-            commands,
-            line,
-            vessel_states[0],
-            vessel_states[1],
-        )[0]
-        total += force[0, 0]
+        total += step_loads(system, inputs, kinematics, time_now)[0][0, 0]
     return total
 
 
@@ -119,9 +98,9 @@ def evaluation_seconds(engine: ReducedPlough) -> tuple[float, float]:
     start = time.perf_counter()
     _repeat_residual(engine._system, inputs, state, engine.time, count)
     whole = (time.perf_counter() - start) / count
-    _repeat_loads(engine._system, inputs, state, 10)
+    _repeat_loads(engine._system, inputs, state, engine.time, 10)
     start = time.perf_counter()
-    _repeat_loads(engine._system, inputs, state, count)
+    _repeat_loads(engine._system, inputs, state, engine.time, count)
     return whole, (time.perf_counter() - start) / count
 
 

@@ -52,22 +52,15 @@ def predict(q, rates, accelerations, algorithmic, x, step, coefficients):
 
 
 @compiled
-def residual(system, inputs, q, rates, x, time):
-    """r = M x + c - Q at (q, rates, t) [N, N m]; locked rows are r = x. Also the kinematics
-    and the forces, for the reactions."""
-    ancestors, pivot, hinges, pins, centres, masses, inertias, locked, arrays, laws, terrain = (
-        system
-    )
+def step_loads(system, inputs, kinematics, time):
+    """Forces and torques (6, 3) on the bodies at ``kinematics`` and ``time`` [N, N m]."""
+    arrays, laws, terrain = system[8], system[9], system[10]
     trench, trench_count, trench_slope, commands, line, vessel_states, vessel_times = inputs
-    kinematics = tree_kinematics(q, rates, ancestors, pivot, hinges, pins)
-    positions, rotations, jacobians, velocities, angular_velocities, bias = kinematics
-    mass_matrix, velocity_forces = mass_matrix_and_bias(
-        rotations, jacobians, angular_velocities, bias, centres, masses, inertias
-    )
+    positions, rotations, _, velocities, angular_velocities, _ = kinematics
     fraction = (time - vessel_times[0]) / vessel_times[1]
     vessel_position = vessel_states[0] + fraction * (vessel_states[2] - vessel_states[0])
     vessel_velocity = vessel_states[1] + fraction * (vessel_states[3] - vessel_states[1])
-    forces, torques = plough_loads(
+    return plough_loads(
         positions,
         rotations,
         velocities,
@@ -83,6 +76,19 @@ def residual(system, inputs, q, rates, x, time):
         vessel_position,
         vessel_velocity,
     )
+
+
+@compiled
+def residual(system, inputs, q, rates, x, time):
+    """r = M x + c - Q at (q, rates, t) [N, N m]; locked rows are r = x. Also the kinematics
+    and the forces, for the reactions."""
+    ancestors, pivot, hinges, pins, centres, masses, inertias, locked = system[:8]
+    kinematics = tree_kinematics(q, rates, ancestors, pivot, hinges, pins)
+    _, rotations, jacobians, _, angular_velocities, bias = kinematics
+    mass_matrix, velocity_forces = mass_matrix_and_bias(
+        rotations, jacobians, angular_velocities, bias, centres, masses, inertias
+    )
+    forces, torques = step_loads(system, inputs, kinematics, time)
     result = mass_matrix @ x + velocity_forces - generalised_forces(jacobians, forces, torques)
     for k in range(result.size):
         if locked[k]:

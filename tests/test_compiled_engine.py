@@ -1,0 +1,303 @@
+"""The compiled engine (``solver.engine = "compiled"``) against closed forms and Exudyn.
+
+Independent references only: the tree kinematics against the model's own forward
+kinematics (``ploughsim.model.geometry.configuration``) differentiated numerically; the
+mass matrix against the kinetic energy of the energy audit and the velocity-product
+forces against Lagrange's equations (numerical derivatives of the mass matrix); time
+histories against the Exudyn engine (the reference); settled loads against the hand
+statics of tests/test_statics.py; the energy audit (a balance the integrator does not
+enforce); bitwise repeatability.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from test_statics import assert_settled_matches_hand_statics, closed_form, point_contact_scenario
+
+import ploughsim
+from ploughsim.build import build_plough_model
+from ploughsim.cosimulation.energy_audit import mechanical_energies
+from ploughsim.engine.reduced.equations import (
+    ANCESTORS,
+    mass_matrix_and_bias,
+    tree_kinematics,
+)
+from ploughsim.engine.reduced.plough_loads import compiled_case, law_parameters, plough_loads
+from ploughsim.model.geometry import configuration
+from ploughsim.model.loads import BodyMotion, body_constants, evaluate_loads
+from ploughsim.model.trench import TrenchProfile
+
+#: Outputs compared with Exudyn at every recorded time.
+COMPARED = (
+    "tow_force",
+    "share_depth",
+    "pitch",
+    "roll",
+    "skid_arm_joint_force",
+    "depth_cylinder_force",
+    "steering_cylinder_force",
+)
+SANDWAVES = [{"wavelength": 40.0, "height": 1.0, "asymmetry": 0.6, "start": 6.0, "taper": 10.0}]
+
+
+@pytest.fixture(autouse=True)
+def one_thread(monkeypatch):
+    monkeypatch.setenv("NUMBA_NUM_THREADS", "1")
+
+
+@pytest.fixture(scope="module")
+def flat_sand():
+    return ploughsim.load_scenario("examples/flat_sand.toml")
+
+
+def _tree(geometry):
+    return (
+        ANCESTORS,
+        np.asarray(geometry.pivot, float),
+        np.array(geometry.hinges, float),
+        np.array(geometry.shoe_pins, float),
+    )
+
+
+def _random_state(seed):
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=11) * 0.3
+    q[:3] = (1.0, 2.0, -3.0)
+    return q, rng.normal(size=11)
+
+
+def _poses(geometry, q):
+    poses = configuration(geometry, q).poses
+    return np.array([p.position for p in poses]), np.array([p.rotation for p in poses])
+
+
+def test_tree_kinematics_match_the_models_forward_kinematics(flat_sand):
+    """Poses exactly; velocities and bias accelerations against central differences.
+
+    Measured: velocity 1e-9 m/s, bias 2e-9 m/s2 of 10 m/s2 (the differences' own error,
+    step 1e-6); tolerances 1e-7 catch a wrong axis or origin (errors of order 1).
+    """
+    geometry = build_plough_model(flat_sand).geometry
+    tree = _tree(geometry)
+    for seed in range(3):
+        q, rates = _random_state(seed)
+        positions, rotations, _, velocities, angular_velocities, bias = tree_kinematics(
+            q, rates, *tree
+        )
+        expected_positions, expected_rotations = _poses(geometry, q)
+        np.testing.assert_allclose(positions, expected_positions, atol=1e-12)
+        np.testing.assert_allclose(rotations, expected_rotations, atol=1e-12)
+        step = 1e-6
+        ahead, ahead_rotations = _poses(geometry, q + step * rates)
+        behind, behind_rotations = _poses(geometry, q - step * rates)
+        np.testing.assert_allclose(velocities, (ahead - behind) / (2 * step), atol=1e-7)
+        for body in range(6):
+            turn = (ahead_rotations[body] - behind_rotations[body]) / (2 * step)
+            spin = turn @ rotations[body].T
+            np.testing.assert_allclose(
+                angular_velocities[body], (spin[2, 1], spin[0, 2], spin[1, 0]), atol=1e-7
+            )
+        forward = tree_kinematics(q + step * rates, rates, *tree)
+        backward = tree_kinematics(q - step * rates, rates, *tree)
+        np.testing.assert_allclose(bias[:, :3], (forward[3] - backward[3]) / (2 * step), atol=1e-7)
+        np.testing.assert_allclose(bias[:, 3:], (forward[4] - backward[4]) / (2 * step), atol=1e-7)
+
+
+def test_mass_matrix_gives_the_kinetic_energy_and_lagranges_velocity_forces(flat_sand):
+    """T = q'M q'/2 against the audit's body-by-body kinetic energy; c = M' q' - dT/dq.
+
+    Measured: energy to 1e-15 relative; c to 1.4e-3 N of 1e6 N (the differences' error);
+    tolerances 1e-10 and 1e-8 relative catch a missing gyroscopic or CG term (order 1).
+    """
+    model = build_plough_model(flat_sand)
+    geometry, constants = model.geometry, body_constants(model.geometry)
+    tree = _tree(geometry)
+    inertia = (constants.centres_of_gravity, constants.masses, constants.inertias)
+
+    def mass_matrix(q, rates):
+        _, rotations, jacobians, _, angular_velocities, bias = tree_kinematics(q, rates, *tree)
+        return mass_matrix_and_bias(rotations, jacobians, angular_velocities, bias, *inertia)
+
+    for seed in range(3):
+        q, rates = _random_state(seed)
+        positions, rotations, _, velocities, angular_velocities, _ = tree_kinematics(
+            q, rates, *tree
+        )
+        matrix, velocity_forces = mass_matrix(q, rates)
+        motions = [BodyMotion(velocities[b], angular_velocities[b]) for b in range(6)]
+        _, kinetic = mechanical_energies(geometry, configuration(geometry, q), motions)
+        assert 0.5 * rates @ matrix @ rates == pytest.approx(kinetic, rel=1e-10)
+        step = 1e-6
+        rate_of_matrix = (
+            mass_matrix(q + step * rates, rates)[0] - mass_matrix(q - step * rates, rates)[0]
+        ) / (2 * step)
+        gradient = np.array(
+            [
+                0.5
+                * rates
+                @ (mass_matrix(q + step * unit, rates)[0] - mass_matrix(q - step * unit, rates)[0])
+                @ rates
+                / (2 * step)
+                for unit in np.eye(11)
+            ]
+        )
+        expected = rate_of_matrix @ rates - gradient
+        scale = np.abs(expected).max()
+        assert np.abs(velocity_forces - expected).max() <= 1e-8 * scale
+
+
+@pytest.mark.parametrize("deck", ["examples/flat_sand.toml", "examples/sandwaves.toml"])
+def test_compiled_loads_equal_the_python_load_set(deck):
+    """The compiled load kernel and evaluate_loads call the same laws: equal to rounding.
+
+    Measured: 0 and 5e-17 relative; tolerance 1e-12 catches any law or sign left out.
+    """
+    scenario = ploughsim.load_scenario(deck)
+    model = build_plough_model(scenario)
+    assert compiled_case(model)
+    geometry, constants = model.geometry, body_constants(model.geometry)
+    steady = ploughsim.steady_state(scenario, model)
+    q = np.zeros(11)
+    q[: len(steady.coordinates)] = steady.coordinates
+    trench = TrenchProfile(q[0], q[2], slope=0.0, cross_slope=0.0, start_y=float(q[1]))
+    trench.record(q[0] + 0.01, q[2] - 0.01, q[1], 0.0)
+    arrays = (
+        constants.centres_of_gravity,
+        constants.submerged_weights,
+        np.array(geometry.shoe_points, float),
+        np.asarray(geometry.heel_points, float),
+        np.asarray(geometry.tow_point, float),
+        np.array(geometry.depth_cylinder_frame_pins, float),
+        np.array(geometry.depth_cylinder_arm_pins, float),
+        np.array(geometry.steering_cylinder_body_pins, float),
+        np.array(geometry.steering_cylinder_frame_pins, float),
+    )
+    rng = np.random.default_rng(0)
+    line = model.towline
+    for _ in range(3):
+        state = q + rng.normal(size=11) * 0.01
+        rates = rng.normal(size=11) * 0.05
+        rates[0] += model.speed
+        positions, rotations, _, velocities, angular_velocities, _ = tree_kinematics(
+            state, rates, *_tree(geometry)
+        )
+        commands = (steady.depth_cylinder_command + 0.01, steady.depth_cylinder_command - 0.02)
+        steering = model.steering_cylinder_commanded_lengths()
+        vessel, vessel_velocity = np.asarray(steady.vessel_position), np.array([model.speed, 0, 0])
+        motions = [BodyMotion(velocities[b], angular_velocities[b]) for b in range(6)]
+        expected = evaluate_loads(
+            model,
+            configuration(geometry, state),
+            motions,
+            trench.floor_height,
+            commands,
+            vessel,
+            vessel_velocity,
+            steering,
+        )
+        forces, torques = plough_loads(
+            positions,
+            rotations,
+            velocities,
+            angular_velocities,
+            arrays,
+            law_parameters(model),
+            model.heel_and_share.seabed.table,
+            (trench._x, trench._z, trench._y, trench._cross),
+            trench._count,
+            trench.slope,
+            np.array([*commands, *steering]),
+            np.array([line.stiffness, line.unstretched_length, line.damping, line.payout_rate]),
+            vessel,
+            vessel_velocity,
+        )
+        assert np.abs(forces - expected.force).max() <= 1e-12 * np.abs(expected.force).max()
+        assert np.abs(torques - expected.torque).max() <= 1e-12 * np.abs(expected.torque).max()
+
+
+def _both_engines(scenario):
+    return {
+        engine: ploughsim.simulate(scenario.with_changes({"solver.engine": engine}))
+        for engine in ("exudyn", "compiled")
+    }
+
+
+def _scales(reference):
+    """The scale of each compared output: its largest magnitude in the reference run; for
+    outputs that are nominally zero (roll, steering thrust on a straight tow) the scale of
+    their kind (pitch; the depth-cylinder thrust)."""
+    largest = {name: float(np.abs(reference[name].values).max()) for name in COMPARED}
+    largest["roll"] = largest["pitch"]
+    largest["steering_cylinder_force"] = largest["depth_cylinder_force"]
+    return largest
+
+
+def _assert_histories_agree(runs):
+    reference, compiled = runs["exudyn"].data, runs["compiled"].data
+    assert runs["exudyn"].completed and runs["compiled"].completed
+    np.testing.assert_allclose(compiled.time.values, reference.time.values, rtol=0, atol=1e-9)
+    for name, scale in _scales(reference).items():
+        difference = compiled[name].values - reference[name].values
+        assert np.abs(difference).max() <= 5e-3 * scale, name
+        assert abs(compiled[name].values.mean() - reference[name].values.mean()) <= 1e-3 * scale
+
+
+@pytest.fixture(scope="module")
+def flat_runs(flat_sand):
+    return _both_engines(flat_sand.with_changes({"solver.duration": 20.0}))
+
+
+def test_flat_sand_towing_matches_exudyn(flat_runs):
+    """Every recorded time within 0.5 % of scale, means within 0.1 % (issue 13's bar).
+
+    Measured over 20 s at 10 ms: tow 2e-9, depth 4e-9, pitch 6e-8, skid-arm joint force
+    4e-4, depth-cylinder force 6e-5 of scale (the joint force's spread is the two
+    integrators' different handling of the start transient).
+    """
+    _assert_histories_agree(flat_runs)
+
+
+def test_sandwave_response_matches_exudyn(flat_sand):
+    """Sandwaves (40 m x 1 m from x = 6 m): the same bar while the skids ride the waves.
+
+    Measured over 20 s: tow 1e-8, depth 1e-8, pitch 6e-7, joint force 2e-4, cylinder 1e-4.
+    """
+    scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
+        {"seabed.sandwaves": SANDWAVES, "solver.duration": 20.0}
+    )
+    _assert_histories_agree(_both_engines(scenario))
+
+
+def test_compiled_engine_matches_hand_statics():
+    """The joint reactions (from the solved accelerations) within 1 % of the hand statics."""
+    scenario = point_contact_scenario(**{"solver.engine": "compiled"})
+    expected = closed_form(scenario, ploughsim.steady_state(scenario))
+    results = ploughsim.simulate(scenario)
+    assert results.completed
+    settled = results.data.isel(time=slice(-100, None)).mean("time")
+    tension, normal, thrust, on_arm, _ = expected
+    assert_settled_matches_hand_statics(settled, tension, normal, thrust, on_arm)
+
+
+def test_compiled_runs_are_bitwise_repeatable(flat_runs, flat_sand):
+    again = ploughsim.simulate(
+        flat_sand.with_changes({"solver.duration": 20.0, "solver.engine": "compiled"})
+    )
+    first = flat_runs["compiled"].data
+    for name in COMPARED:
+        np.testing.assert_array_equal(first[name].values, again.data[name].values)
+
+
+def test_energy_audit_balances_on_the_compiled_engine(flat_runs):
+    """Towline work = dissipation + stored change, as for Exudyn (tests/test_dynamics.py)."""
+    data = flat_runs["compiled"].data
+    work = float(data.energy_towline_work[-1])
+    dissipated = float(
+        data.energy_soil_dissipation[-1]
+        + data.energy_friction_dissipation[-1]
+        + data.energy_damping_dissipation[-1]
+    )
+    stored = data.energy_potential + data.energy_kinetic + data.energy_elastic
+    assert work == pytest.approx(dissipated + float(stored[-1] - stored[0]), rel=0.02)
+    assert abs(float(data.energy_balance_error[-1])) < 0.02
