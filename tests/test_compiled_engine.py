@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from test_dynamics import assert_energy_balances
 from test_statics import assert_settled_matches_hand_statics, closed_form, point_contact_scenario
 
 import ploughsim
@@ -23,7 +24,12 @@ from ploughsim.engine.reduced.equations import (
     mass_matrix_and_bias,
     tree_kinematics,
 )
-from ploughsim.engine.reduced.plough_loads import compiled_case, law_parameters, plough_loads
+from ploughsim.engine.reduced.plough_loads import (
+    compiled_case,
+    law_parameters,
+    load_model_arrays,
+    plough_loads,
+)
 from ploughsim.model.geometry import configuration
 from ploughsim.model.loads import BodyMotion, body_constants, evaluate_loads
 from ploughsim.model.trench import TrenchProfile
@@ -162,17 +168,7 @@ def test_compiled_loads_equal_the_python_load_set(deck):
     q[: len(steady.coordinates)] = steady.coordinates
     trench = TrenchProfile(q[0], q[2], slope=0.0, cross_slope=0.0, start_y=float(q[1]))
     trench.record(q[0] + 0.01, q[2] - 0.01, q[1], 0.0)
-    arrays = (
-        constants.centres_of_gravity,
-        constants.submerged_weights,
-        np.array(geometry.shoe_points, float),
-        np.asarray(geometry.heel_points, float),
-        np.asarray(geometry.tow_point, float),
-        np.array(geometry.depth_cylinder_frame_pins, float),
-        np.array(geometry.depth_cylinder_arm_pins, float),
-        np.array(geometry.steering_cylinder_body_pins, float),
-        np.array(geometry.steering_cylinder_frame_pins, float),
-    )
+    arrays = load_model_arrays(geometry, constants)
     rng = np.random.default_rng(0)
     line = model.towline
     for _ in range(3):
@@ -291,13 +287,4 @@ def test_compiled_runs_are_bitwise_repeatable(flat_runs, flat_sand):
 
 def test_energy_audit_balances_on_the_compiled_engine(flat_runs):
     """Towline work = dissipation + stored change, as for Exudyn (tests/test_dynamics.py)."""
-    data = flat_runs["compiled"].data
-    work = float(data.energy_towline_work[-1])
-    dissipated = float(
-        data.energy_soil_dissipation[-1]
-        + data.energy_friction_dissipation[-1]
-        + data.energy_damping_dissipation[-1]
-    )
-    stored = data.energy_potential + data.energy_kinetic + data.energy_elastic
-    assert work == pytest.approx(dissipated + float(stored[-1] - stored[0]), rel=0.02)
-    assert abs(float(data.energy_balance_error[-1])) < 0.02
+    assert_energy_balances(flat_runs["compiled"].data)

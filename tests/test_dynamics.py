@@ -24,6 +24,11 @@ def long_onshore_run():
 def test_energy_audit_over_300_s(long_onshore_run):
     data = long_onshore_run.data
     assert long_onshore_run.completed
+    assert_energy_balances(data)
+
+
+def assert_energy_balances(data):
+    """Towline work = dissipation + stored change within 2 %; the tow point did work."""
     work = float(data.energy_towline_work[-1])
     dissipated = float(
         data.energy_soil_dissipation[-1]
@@ -32,7 +37,7 @@ def test_energy_audit_over_300_s(long_onshore_run):
     )
     stored = data.energy_potential + data.energy_kinetic + data.energy_elastic
     change = float(stored[-1] - stored[0])
-    # The tow point does work: about the tow force times 25 m over 300 s.
+    # The tow point does work: about the tow force times the distance towed.
     assert work > 0.9 * float(data.tow_force.mean()) * float(data.distance[-1])
     assert work == pytest.approx(dissipated + change, rel=0.02)
     assert abs(float(data.energy_balance_error[-1])) < 0.02

@@ -39,7 +39,11 @@ from ploughsim.engine.reduced.integrator import (
     GeneralisedAlpha,
     StepState,
 )
-from ploughsim.engine.reduced.plough_loads import compiled_case, law_parameters
+from ploughsim.engine.reduced.plough_loads import (
+    compiled_case,
+    law_parameters,
+    load_model_arrays,
+)
 from ploughsim.model.geometry import COORDINATE_COUNT, SHOE_PITCH, Configuration, Pose
 from ploughsim.model.loads import BodyMotion, body_constants, evaluate_loads
 from ploughsim.model.trench import TrenchProfile
@@ -140,17 +144,7 @@ class ReducedPlough(EngineInputs):
                 constants.masses,
                 constants.inertias,
                 self.locked,
-                (
-                    constants.centres_of_gravity,
-                    constants.submerged_weights,
-                    np.array(geometry.shoe_points, float),
-                    np.asarray(geometry.heel_points, float),
-                    np.asarray(geometry.tow_point, float),
-                    np.array(geometry.depth_cylinder_frame_pins, float),
-                    np.array(geometry.depth_cylinder_arm_pins, float),
-                    np.array(geometry.steering_cylinder_body_pins, float),
-                    np.array(geometry.steering_cylinder_frame_pins, float),
-                ),
+                load_model_arrays(geometry, constants),
                 law_parameters(model),
                 np.ascontiguousarray(model.heel_and_share.seabed.table, dtype=float),
             )

@@ -56,6 +56,21 @@ def compiled_case(model) -> bool:
     )
 
 
+def load_model_arrays(geometry, constants) -> tuple:
+    """The ``model_arrays`` tuple of :func:`plough_loads` for a geometry and its constants."""
+    return (
+        constants.centres_of_gravity,
+        constants.submerged_weights,
+        np.array(geometry.shoe_points, float),
+        np.asarray(geometry.heel_points, float),
+        np.asarray(geometry.tow_point, float),
+        np.array(geometry.depth_cylinder_frame_pins, float),
+        np.array(geometry.depth_cylinder_arm_pins, float),
+        np.array(geometry.steering_cylinder_body_pins, float),
+        np.array(geometry.steering_cylinder_frame_pins, float),
+    )
+
+
 def law_parameters(model) -> np.ndarray:
     """The ``laws`` vector of a model for which :func:`compiled_case` holds."""
     from ploughsim.model.soil import SandCathieWintgensModel
