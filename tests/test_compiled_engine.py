@@ -288,3 +288,22 @@ def test_compiled_runs_are_bitwise_repeatable(flat_runs, flat_sand):
 def test_energy_audit_balances_on_the_compiled_engine(flat_runs):
     """Towline work = dissipation + stored change, as for Exudyn (tests/test_dynamics.py)."""
     assert_energy_balances(flat_runs["compiled"].data)
+
+
+@pytest.mark.parametrize(
+    ("deck", "changes"),
+    [
+        ("examples/flat_sand.toml", {"plough.skids.shoe_mount": "rigid"}),
+        # MoorDyn's line has no compiled law: the engine's Python load path
+        ("examples/towline_comparison.toml", {}),
+    ],
+    ids=["rigid shoes", "dynamic MoorDyn line (Python loads)"],
+)
+def test_variants_match_exudyn(deck, changes):
+    """Rigid shoes (pitch coordinates held) and a MoorDyn line (Python loads), 10 s, same bar.
+
+    Measured: rigid shoes joint force 1.2e-4, dynamic line joint force 2.9e-4 of scale, all
+    else below 1e-5.
+    """
+    scenario = ploughsim.load_scenario(deck).with_changes({**changes, "solver.duration": 10.0})
+    _assert_histories_agree(_both_engines(scenario))
