@@ -1,9 +1,10 @@
 """Start-up of the command line: ``--version``, and commands that load no heavy library.
 
 Each command runs in a fresh interpreter (imports are process-wide) and reports which of
-the heavy libraries it loaded. ``presets`` and ``--version`` need none of them; ``schema``
-needs pint for the deck's quantities, and pint 0.25.3 itself imports ``dask.base`` when
-Dask is installed, so Dask is not asserted absent there.
+the heavy libraries it loaded. ``--version`` needs none of them; ``schema`` and
+``presets`` (which shows each value with its unit) need pint for the deck's quantities,
+and pint 0.25.3 itself imports ``dask.base`` when Dask is installed, so Dask is not
+asserted absent there.
 """
 
 from __future__ import annotations
@@ -45,10 +46,10 @@ def test_version_prints_the_package_version():
     assert done.stdout.strip() == f"ploughsim {__version__}"
 
 
-@pytest.mark.parametrize("arguments", [("--version",), ("presets",)])
-def test_light_commands_load_no_heavy_library(arguments):
-    assert loaded_by(*arguments) == set()
+def test_version_loads_no_heavy_library():
+    assert loaded_by("--version") == set()
 
 
-def test_schema_loads_neither_the_engine_nor_moorpy_nor_scipy_optimize():
-    assert loaded_by("schema") <= {"dask"}  # pint's own import (module docstring)
+@pytest.mark.parametrize("arguments", [("schema",), ("presets",), ("presets", "dense-sand")])
+def test_deck_commands_load_neither_the_engine_nor_moorpy_nor_scipy_optimize(arguments):
+    assert loaded_by(*arguments) <= {"dask"}  # pint's own import (module docstring)
