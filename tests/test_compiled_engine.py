@@ -245,19 +245,25 @@ def flat_runs(flat_sand):
 
 
 def test_flat_sand_towing_matches_exudyn(flat_runs):
-    """Every recorded time within 0.5 % of scale, means within 0.1 % (issue 13's bar).
+    """Every recorded time within 0.5 % of scale, means within 0.1 % (issue 13's bar), and
+    within 1e-6 of scale: on steady towing both engines integrate the same equations with
+    the same scheme and one Newton correction a step.
 
-    Measured over 20 s at 10 ms: tow 2e-9, depth 4e-9, pitch 6e-8, skid-arm joint force
-    4e-4, depth-cylinder force 6e-5 of scale (the joint force's spread is the two
-    integrators' different handling of the start transient).
+    Measured over 20 s at 10 ms: tow 9e-14, depth 4e-16, pitch 4e-14, skid-arm joint
+    force 5e-10, cylinders 3e-11 of scale. The 1e-6 bar caught accepting the predictor
+    without a correction (joint force 4e-4 off).
     """
     _assert_histories_agree(flat_runs)
+    reference, compiled = flat_runs["exudyn"].data, flat_runs["compiled"].data
+    for name, scale in _scales(reference).items():
+        assert np.abs(compiled[name].values - reference[name].values).max() <= 1e-6 * scale
 
 
 def test_sandwave_response_matches_exudyn(flat_sand):
     """Sandwaves (40 m x 1 m from x = 6 m): the same bar while the skids ride the waves.
 
-    Measured over 20 s: tow 1e-8, depth 1e-8, pitch 6e-7, joint force 2e-4, cylinder 1e-4.
+    Measured over 20 s: tow 5e-6, depth 3e-8, pitch 9e-7, joint force 1.5e-4, depth
+    cylinder 8e-5 of scale (where the shoe points touch down and lift off each wave).
     """
     scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
         {"seabed.sandwaves": SANDWAVES, "solver.duration": 20.0}
@@ -302,8 +308,8 @@ def test_energy_audit_balances_on_the_compiled_engine(flat_runs):
 def test_variants_match_exudyn(deck, changes):
     """Rigid shoes (pitch coordinates held) and a MoorDyn line (Python loads), 10 s, same bar.
 
-    Measured: rigid shoes joint force 1.2e-4, dynamic line joint force 2.9e-4 of scale, all
-    else below 1e-5.
+    Measured: rigid shoes 2e-10 of scale at most; dynamic line joint force 3e-5, depth
+    cylinder 5e-6, the rest below 3e-7.
     """
     scenario = ploughsim.load_scenario(deck).with_changes({**changes, "solver.duration": 10.0})
     _assert_histories_agree(_both_engines(scenario))

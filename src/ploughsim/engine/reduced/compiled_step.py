@@ -111,7 +111,7 @@ def newton(system, inputs, state, time, step, coefficients, tolerance, matrix, m
     rebuilt = False
     previous = np.inf
     new_state = np.empty((4, q.size))
-    for _ in range(MAXIMUM_ITERATIONS):
+    for iteration in range(MAXIMUM_ITERATIONS):
         new_q, new_rates, new_algorithmic = predict(
             q, rates, accelerations, algorithmic, x, step, coefficients
         )
@@ -120,7 +120,9 @@ def newton(system, inputs, state, time, step, coefficients, tolerance, matrix, m
         size = np.max(np.abs(r))
         if not np.isfinite(size):
             break
-        if size <= tolerance:
+        # at least one correction: the predictor's residual may sit just under the
+        # tolerance step after step, and that bias adds up on light, slow modes
+        if size <= tolerance and iteration > 0:
             new_state[0], new_state[1], new_state[2], new_state[3] = (
                 new_q,
                 new_rates,

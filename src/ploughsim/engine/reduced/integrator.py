@@ -27,7 +27,10 @@ with :math:`\partial q_{n+1}/\partial x = h^2\beta (1-\alpha_f)/(1-\alpha_m)` an
 iteration matrix :math:`\partial r/\partial x` is formed by forward differences of
 :math:`r` (it contains :math:`M`, the stiffness and the damping of every law) and kept
 from step to step (modified Newton) until an iteration fails to contract; then it is
-rebuilt. A step whose Newton does not converge is never accepted: it is split in two
+rebuilt. Every step takes at least one correction, as Exudyn's does: a predictor whose
+residual sits just under the tolerance step after step biases light, slow modes (the
+onshore case's arms drifted 0.8 % of their joint force in 20 s that way). A step whose
+Newton does not converge is never accepted: it is split in two
 halves, recursively (:data:`MAXIMUM_HALVINGS`), and the run fails with a message if even
 the smallest sub-step does not converge.
 """
@@ -141,14 +144,14 @@ class GeneralisedAlpha:
         end = time + step
         rebuilt = False
         previous = np.inf
-        for _ in range(MAXIMUM_ITERATIONS):
+        for iteration in range(MAXIMUM_ITERATIONS):
             q, rates, algorithmic = self._predict(state, x, step)
             r = self.residual(q, rates, x, end)
             self.statistics.evaluations += 1
             size = float(np.max(np.abs(r)))
             if not np.isfinite(size):
                 return None
-            if size <= self.tolerance:
+            if size <= self.tolerance and iteration > 0:  # at least one correction
                 return StepState(q, rates, x, algorithmic)
             if (
                 self.matrix is None
