@@ -9,6 +9,9 @@ the heel on the cut trench, an elastic towline. For each case and step, in one r
   steps (the co-simulation step and recorder, which still run in Python per step);
 - the compiled engine bare: the same engine and start with no Python between steps
   (``run(None)``), the floor the engine itself sets;
+- the compiled engine's floor: the same steps in one compiled call (``run_steps``: no
+  Python at all between steps; the trench, commands and line held as at the start, the
+  vessel at constant velocity), what a compiled co-simulation loop could reach;
 - a profile of the compiled step: the share of its time in the force laws (the
   ``plough_loads`` kernel, timed in a compiled loop at the run's end state, times the
   number of evaluations), the rest being the step solve (kinematics, mass matrix, Newton).
@@ -29,7 +32,7 @@ import numpy as np
 
 import ploughsim
 from ploughsim.engine.reduced import ReducedPlough
-from ploughsim.engine.reduced.compiled_step import residual, step_loads
+from ploughsim.engine.reduced.compiled_step import residual, run_steps, step_loads
 from ploughsim.engine.reduced.equations import tree_kinematics
 from ploughsim.engine.reduced.plough import ReducedPlough as _Engine
 
@@ -89,6 +92,42 @@ def _repeat_loads(system, inputs, state, time_now, count):
     return total
 
 
+def compiled_floor(engine: ReducedPlough, count: int) -> float:
+    """Wall time of ``count`` steps from the engine's start in one compiled call [s]."""
+    state = np.array(
+        [
+            engine._start.q,
+            engine._start.rates,
+            engine._start.accelerations,
+            engine._start.algorithmic,
+        ]
+    )
+    inputs = engine._step_inputs(0.0, engine.settings.time_step)
+    arguments = (engine._coefficients, float(engine.settings.newton_absolute_tolerance))
+
+    def run(steps):
+        return run_steps(
+            engine._system,
+            inputs,
+            state,
+            0.0,
+            engine.settings.time_step,
+            steps,
+            *arguments,
+            np.zeros((11, 11)),
+            np.zeros(1),
+            np.zeros(5, dtype=np.int64),
+        )
+
+    run(2)
+    start = time.perf_counter()
+    taken, _ = run(count)
+    seconds = time.perf_counter() - start
+    if taken != count:
+        raise RuntimeError(f"the floor run stopped after {taken} of {count} steps")
+    return seconds
+
+
 def evaluation_seconds(engine: ReducedPlough) -> tuple[float, float]:
     """Wall times of one residual and of its loads alone, in a compiled loop [s]."""
     state = np.array([engine._state.q, engine._state.rates, engine._state.accelerations])
@@ -132,12 +171,14 @@ def main(duration: float = 60.0) -> None:
             ploughsim.simulate(compiled)
             bare = timings.advance
             per_residual, per_loads = evaluation_seconds(engine)
+            floor = compiled_floor(engine, int(round(duration / step)))
             label = f"{name:<11}{step * 1e3:>4.0f}ms  "
             rows = (
                 ("exudyn, full run", exudyn),
                 ("compiled, full run", full),
                 ("compiled, steps within the run", in_steps),
                 ("compiled, bare (no Python per step)", bare),
+                ("compiled, floor (one compiled call)", floor),
             )
             for path, seconds in rows:
                 print(f"{label}{path:<34}{seconds:>8.3f}{duration / seconds:>9.0f}")

@@ -191,3 +191,43 @@ def advance(system, inputs, state, time, step, coefficients, tolerance, matrix, 
                 work[SUBSTEPS] += count
             return True, current, hinges, pins
     return False, state, np.zeros((2, 3)), np.zeros((2, 3))
+
+
+@compiled
+def run_steps(
+    system, inputs, state, time, step, count, coefficients, tolerance, matrix, matrix_step, work
+):
+    """``count`` steps in one compiled call, the vessel moving at constant velocity.
+
+    The engine's own floor (benchmarks/compiled_engine_speed.py): the trench, commands
+    and line stay as ``inputs`` has them (no co-simulation between steps), the vessel tow
+    point moves on from ``inputs``' start state at its start velocity. Returns
+    (steps taken, state).
+    """
+    trench, trench_count, trench_slope, commands, line, vessel_states, _ = inputs
+    origin, velocity = vessel_states[0], vessel_states[1]
+    current = state
+    for index in range(count):
+        start = time + index * step
+        states = np.empty((4, 3))
+        states[0] = origin + velocity * (start - time)
+        states[1] = velocity
+        states[2] = origin + velocity * (start + step - time)
+        states[3] = velocity
+        times = np.array([start, step])
+        step_inputs = (trench, trench_count, trench_slope, commands, line, states, times)
+        converged, current, _, _ = advance(
+            system,
+            step_inputs,
+            current,
+            start,
+            step,
+            coefficients,
+            tolerance,
+            matrix,
+            matrix_step,
+            work,
+        )
+        if not converged:
+            return index, current
+    return count, current

@@ -73,6 +73,38 @@ def _cross(a0, a1, a2, b0, b1, b2):
 
 
 @compiled
+def rotate(rotation, v0, v1, v2):
+    """rotation @ (v0, v1, v2) as a tuple (no BLAS call for a 3-vector)."""
+    return (
+        rotation[0, 0] * v0 + rotation[0, 1] * v1 + rotation[0, 2] * v2,
+        rotation[1, 0] * v0 + rotation[1, 1] * v1 + rotation[1, 2] * v2,
+        rotation[2, 0] * v0 + rotation[2, 1] * v1 + rotation[2, 2] * v2,
+    )
+
+
+@compiled
+def _world_inertia(rotation, inertia):
+    """R I R^T (3, 3), written out: numba's matmul calls BLAS, slow on 3 x 3."""
+    turned = np.empty((3, 3))
+    for row in range(3):
+        for column in range(3):
+            turned[row, column] = (
+                rotation[row, 0] * inertia[0, column]
+                + rotation[row, 1] * inertia[1, column]
+                + rotation[row, 2] * inertia[2, column]
+            )
+    world = np.empty((3, 3))
+    for row in range(3):
+        for column in range(3):
+            world[row, column] = (
+                turned[row, 0] * rotation[column, 0]
+                + turned[row, 1] * rotation[column, 1]
+                + turned[row, 2] * rotation[column, 2]
+            )
+    return world
+
+
+@compiled
 def _turn(rotation, axis, angle, out):
     """out = rotation @ R_axis(angle) for axis 0 (x), 1 (y) or 2 (z)."""
     c, s = math.cos(angle), math.sin(angle)
@@ -229,7 +261,7 @@ def tree_kinematics(q, rates, ancestors, pivot, hinges, pins):
 @compiled
 def _centre_of_gravity_terms(rotation, jacobian, omega, bias, local):
     """Lever R c (3,), CG Jacobian (3, 11) and the CG's bias acceleration (3,)."""
-    lever = rotation @ local
+    lever = rotate(rotation, local[0], local[1], local[2])
     cg_jacobian = np.empty((3, jacobian.shape[1]))
     for k in range(jacobian.shape[1]):
         turned = _cross(
@@ -273,7 +305,7 @@ def mass_matrix_and_bias(
         _, cg_jacobian, cg_bias = _centre_of_gravity_terms(
             rotation, jacobian, omega, bias[body], centres_of_gravity[body]
         )
-        world_inertia = rotation @ inertias[body] @ rotation.T
+        world_inertia = _world_inertia(rotation, inertias[body])
         # I J_omega (3, 11) and the inertial torque I alpha_bias + w x I w
         weighted = np.zeros((3, size))
         for row in range(3):
@@ -283,9 +315,9 @@ def mass_matrix_and_bias(
                     + world_inertia[row, 1] * jacobian[4, k]
                     + world_inertia[row, 2] * jacobian[5, k]
                 )
-        spin = world_inertia @ omega
+        spin = rotate(world_inertia, omega[0], omega[1], omega[2])
         gyroscopic = _cross(omega[0], omega[1], omega[2], spin[0], spin[1], spin[2])
-        inertial_torque = world_inertia @ bias[body, 3:6]
+        inertial_torque = rotate(world_inertia, bias[body, 3], bias[body, 4], bias[body, 5])
         mass = masses[body]
         for i in range(size):
             if jacobian[3, i] == 0.0 and jacobian[4, i] == 0.0 and jacobian[5, i] == 0.0:

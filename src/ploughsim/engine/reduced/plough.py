@@ -134,6 +134,7 @@ class ReducedPlough(EngineInputs):
             mass_matrix[np.ix_(free, free)], (forces - velocity_forces)[free]
         )
         self._state = StepState(q, rates, accelerations, accelerations.copy())
+        self._start = self._state  # kept for benchmarks/compiled_engine_speed.py's floor
         self._reactions = self._joint_reactions(accelerations)
         self.trench = getattr(floor, "__self__", None)
         self.compiled = compiled_case(model) and isinstance(self.trench, TrenchProfile)

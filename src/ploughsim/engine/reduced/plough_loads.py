@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from ploughsim.engine.reduced.compiled import compiled
+from ploughsim.engine.reduced.equations import rotate
 from ploughsim.laws.contact import body_points_contact
 from ploughsim.laws.mechanism import apply_point_force, apply_weights, two_pin_cylinder
 from ploughsim.laws.share import share_force_law
@@ -207,8 +208,12 @@ def plough_loads(
             force[shoe, axis] += out[axis]
             torque[shoe, axis] += out[3 + axis]
         if laws[HAS_STOPS] != 0.0:
-            relative = rotations[arm].T @ rotations[shoe]
-            pitch = math.atan2(relative[0, 2], relative[0, 0])
+            # the pitch from (R_arm^T R_shoe)[0, 2] and [0, 0], as shoe_pitch() takes it
+            sine = cosine = 0.0
+            for row in range(3):
+                sine += rotations[arm, row, 0] * rotations[shoe, row, 2]
+                cosine += rotations[arm, row, 0] * rotations[shoe, row, 0]
+            pitch = math.atan2(sine, cosine)
             pin_axis = rotations[arm][:, 1]
             rate = 0.0
             for axis in range(3):
@@ -231,7 +236,9 @@ def plough_loads(
     tip, rotation = positions[0], rotations[0]
     heights = np.empty(heel_points.shape[0])
     for index in range(heel_points.shape[0]):
-        world = tip + rotation @ heel_points[index]
+        world = rotate(
+            rotation, heel_points[index, 0], heel_points[index, 1], heel_points[index, 2]
+        )
         heights[index] = trench_floor_law(
             trench[0],
             trench[1],
@@ -239,8 +246,8 @@ def plough_loads(
             trench[3],
             trench_count,
             trench_slope,
-            world[0],
-            world[1],
+            tip[0] + world[0],
+            tip[1] + world[1],
             True,
         )
     out = body_points_contact(
@@ -323,7 +330,7 @@ def plough_loads(
             torque,
         )
 
-    bridle_arm = rotation @ tow_point
+    bridle_arm = np.array(rotate(rotation, tow_point[0], tow_point[1], tow_point[2]))
     bridle = tip + bridle_arm
     omega = angular_velocities[0]
     bridle_velocity = np.empty(3)
