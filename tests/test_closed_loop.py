@@ -22,7 +22,7 @@ EXAMPLE = Path(__file__).parent.parent / "examples" / "onshore_field_trial.toml"
 FAST = {"vessel.speed": 1.0, "solver.time_step": 0.02}
 
 
-def steered(offset: float, duration: float = 24.0):
+def steered(offset: float, duration: float = 24.0, engine: str = "exudyn"):
     route = [[-100.0, offset], [500.0, offset]]
     base = ploughsim.load_scenario(EXAMPLE).with_changes(FAST)
     vessel_x = float(ploughsim.steady_state(base).vessel_position[0])
@@ -34,6 +34,7 @@ def steered(offset: float, duration: float = 24.0):
             "route": {"waypoints": route},
             "vessel.route": [*vessel_route, [vessel_x + 600.0, offset]],
             "control.steering": {"mode": "route", "natural_frequency": 0.2},
+            "solver.engine": engine,
         }
     )
     results = ploughsim.simulate(scenario)
@@ -41,12 +42,13 @@ def steered(offset: float, duration: float = 24.0):
     return results.data
 
 
-@pytest.fixture(scope="module")
-def to_port():
-    return steered(1.0)
+@pytest.fixture(scope="module", params=["exudyn", "compiled"])
+def to_port(request):
+    return request.param, steered(1.0, engine=request.param)
 
 
 def test_steering_brings_the_share_onto_an_offset_route_without_overshoot(to_port):
+    _, to_port = to_port
     error = to_port.cross_track_error.values  # route 1 m to port: starts at -1 m
     assert error[0] == pytest.approx(-1.0, abs=1e-3)
     assert abs(error[-1]) < 0.45  # 24 m after the change of line
@@ -57,7 +59,8 @@ def test_steering_brings_the_share_onto_an_offset_route_without_overshoot(to_por
 
 
 def test_a_mirrored_offset_gives_the_mirrored_response(to_port):
-    to_starboard = steered(-1.0)
+    engine, to_port = to_port
+    to_starboard = steered(-1.0, engine=engine)
     for name in ("cross_track_error", "steering_angle", "yaw"):
         mirrored = -to_starboard[name].values
         assert np.max(np.abs(mirrored - to_port[name].values)) < 1e-6 * max(
@@ -66,7 +69,8 @@ def test_a_mirrored_offset_gives_the_mirrored_response(to_port):
     assert to_starboard.tow_force.values == pytest.approx(to_port.tow_force.values, rel=1e-6)
 
 
-def test_depth_controller_follows_a_new_target_within_its_stroke_rate():
+@pytest.mark.parametrize("engine", ["exudyn", "compiled"])
+def test_depth_controller_follows_a_new_target_within_its_stroke_rate(engine):
     rate = 0.05
     scenario = ploughsim.load_scenario(EXAMPLE).with_changes(
         {
@@ -77,6 +81,7 @@ def test_depth_controller_follows_a_new_target_within_its_stroke_rate():
                 "maximum_rate": rate,
                 "target_schedule": [[3.0, 0.6]],
             },
+            "solver.engine": engine,
         }
     )
     results = ploughsim.simulate(scenario)

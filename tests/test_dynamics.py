@@ -48,9 +48,10 @@ def test_symmetric_plough_keeps_its_heading(long_onshore_run):
     assert np.max(np.abs(yaw - yaw[0])) < 0.1
 
 
-def test_halving_the_time_step_changes_steady_tow_force_little():
+@pytest.mark.parametrize("engine", ["exudyn", "compiled"])
+def test_halving_the_time_step_changes_steady_tow_force_little(engine):
     base = ploughsim.load_scenario("examples/flat_sand.toml").with_changes(
-        {"solver.duration": 15.0}
+        {"solver.duration": 15.0, "solver.engine": engine}
     )
     forces = []
     for step in (0.02, 0.01):
@@ -60,7 +61,8 @@ def test_halving_the_time_step_changes_steady_tow_force_little():
     assert forces[1] == pytest.approx(forces[0], rel=0.005)
 
 
-def test_catenary_towline_runs_and_keeps_its_steady_tension():
+@pytest.mark.parametrize("engine", ["exudyn", "compiled"])
+def test_catenary_towline_runs_and_keeps_its_steady_tension(engine):
     """MoorPy catenary (tabulated in the time domain): with line lying on the seabed at
     the plough, the pull there is horizontal and the vessel end carries the extra
     w * (suspended length) vertically, so its tension is higher."""
@@ -70,6 +72,7 @@ def test_catenary_towline_runs_and_keeps_its_steady_tension():
             "towline.kind": "catenary",
             "towline.length": 300.0,
             "towline.submerged_weight_per_length": 2000.0,
+            "solver.engine": engine,
         }
     )
     results = ploughsim.simulate(scenario)

@@ -58,16 +58,19 @@ def test_on_a_transverse_slope_the_plough_rolls_with_the_bed_and_the_downhill_sk
     assert down.roll == pytest.approx(-up.roll, rel=1e-6)
 
 
+@pytest.mark.parametrize("engine", ["exudyn", "compiled"])
 @pytest.mark.parametrize(
     "slope", [{"longitudinal_slope": 3.0}, {"longitudinal_slope": -3.0}, {"transverse_slope": 4.0}]
 )
-def test_a_time_domain_run_on_a_plane_slope_holds_its_steady_state(slope):
+def test_a_time_domain_run_on_a_plane_slope_holds_its_steady_state(slope, engine):
     """On a plane bed the steady state is an equilibrium of the time domain too: the cut
     trench behind the start continues the steady floor (parallel to the bed, tilted across
     it), so depth, roll and skid loads stay put. Before the trench carried the slope the
     heel sat on a level floor and the share rose 0.1 m within 5 s on a 3 deg slope."""
     scenario, steady = steady_on(**slope)
-    results = ploughsim.simulate(scenario.with_changes({"solver.duration": 15.0}))
+    results = ploughsim.simulate(
+        scenario.with_changes({"solver.duration": 15.0, "solver.engine": engine})
+    )
     assert results.completed, results.termination
     data = results.data
     assert float(abs(data.share_depth - steady.share_depth).max()) < 1e-3
