@@ -192,7 +192,7 @@ def test_compiled_loads_equal_the_python_load_set(deck):
             vessel_velocity,
             steering,
         )
-        forces, torques = plough_loads(
+        forces, torques, _ = plough_loads(
             positions,
             rotations,
             velocities,
@@ -313,3 +313,31 @@ def test_variants_match_exudyn(deck, changes):
     """
     scenario = ploughsim.load_scenario(deck).with_changes({**changes, "solver.duration": 10.0})
     _assert_histories_agree(_both_engines(scenario))
+
+
+def test_the_recorder_takes_the_compiled_steps_element_loads_and_rows_are_unchanged(
+    monkeypatch,
+):
+    """The compiled step hands its shoe and heel-and-share loads to the recorder (as the
+    Exudyn adapter does): they are taken at every step after the first, and every output
+    is bitwise what the recorder's own evaluation of the laws gives (measured: equal)."""
+    from ploughsim.engine.reduced import evaluations
+
+    scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
+        {"seabed.sandwaves": SANDWAVES, "solver.duration": 5.0, "solver.engine": "compiled"}
+    )
+    taken = []
+    handing = evaluations.CompiledEvaluations.matching
+
+    def counted(self, *arguments):
+        load = handing(self, *arguments)
+        taken.append(load is not None)
+        return load
+
+    monkeypatch.setattr(evaluations.CompiledEvaluations, "matching", counted)
+    handed = ploughsim.simulate(scenario).data
+    assert sum(taken) >= len(taken) - 3  # all but the initial state's three elements
+    monkeypatch.setattr(evaluations.CompiledEvaluations, "matching", lambda self, *a: None)
+    evaluated = ploughsim.simulate(scenario).data
+    for name, values in handed.data_vars.items():
+        np.testing.assert_array_equal(values.values, evaluated[name].values, err_msg=name)

@@ -30,7 +30,7 @@ from ploughsim.engine.reduced.integrator import (
     MAXIMUM_HALVINGS,
     MAXIMUM_ITERATIONS,
 )
-from ploughsim.engine.reduced.plough_loads import plough_loads
+from ploughsim.engine.reduced.plough_loads import SHARE_OUTPUTS, plough_loads
 
 # indices of the work counters (NewtonStatistics order)
 STEPS, SUBSTEPS, ITERATIONS, MATRICES, EVALUATIONS = range(5)
@@ -53,7 +53,8 @@ def predict(q, rates, accelerations, algorithmic, x, step, coefficients):
 
 @compiled
 def step_loads(system, inputs, kinematics, time):
-    """Forces and torques (6, 3) on the bodies at ``kinematics`` and ``time`` [N, N m]."""
+    """Forces and torques (6, 3) on the bodies at ``kinematics`` and ``time`` [N, N m], and
+    the elements' outputs (:func:`plough_loads`)."""
     arrays, laws, terrain = system[8], system[9], system[10]
     trench, trench_count, trench_slope, commands, line, vessel_states, vessel_times = inputs
     positions, rotations, _, velocities, angular_velocities, _ = kinematics
@@ -81,24 +82,24 @@ def step_loads(system, inputs, kinematics, time):
 @compiled
 def residual(system, inputs, q, rates, x, time):
     """r = M x + c - Q at (q, rates, t) [N, N m]; locked rows are r = x. Also the kinematics
-    and the forces, for the reactions."""
+    and the forces, for the reactions, and the elements' outputs, for the recorder."""
     ancestors, pivot, hinges, pins, centres, masses, inertias, locked = system[:8]
     kinematics = tree_kinematics(q, rates, ancestors, pivot, hinges, pins)
     _, rotations, jacobians, _, angular_velocities, bias = kinematics
     mass_matrix, velocity_forces = mass_matrix_and_bias(
         rotations, jacobians, angular_velocities, bias, centres, masses, inertias
     )
-    forces, torques = step_loads(system, inputs, kinematics, time)
+    forces, torques, elements = step_loads(system, inputs, kinematics, time)
     result = mass_matrix @ x + velocity_forces - generalised_forces(jacobians, forces, torques)
     for k in range(result.size):
         if locked[k]:
             result[k] = x[k]
-    return result, kinematics, forces
+    return result, kinematics, forces, elements
 
 
 @compiled
 def newton(system, inputs, state, time, step, coefficients, tolerance, matrix, matrix_step, work):
-    """Newton on one step; returns (converged, new state (4, 11), hinges, pins).
+    """Newton on one step; returns (converged, new state (4, 11), hinges, pins, elements).
 
     ``state`` is (4, 11): coordinates, rates, accelerations, algorithmic accelerations.
     ``matrix`` (11, 11) and ``matrix_step`` (1,) hold the iteration matrix between calls
@@ -115,7 +116,7 @@ def newton(system, inputs, state, time, step, coefficients, tolerance, matrix, m
         new_q, new_rates, new_algorithmic = predict(
             q, rates, accelerations, algorithmic, x, step, coefficients
         )
-        r, kinematics, forces = residual(system, inputs, new_q, new_rates, x, end)
+        r, kinematics, forces, elements = residual(system, inputs, new_q, new_rates, x, end)
         work[EVALUATIONS] += 1
         size = np.max(np.abs(r))
         if not np.isfinite(size):
@@ -133,7 +134,7 @@ def newton(system, inputs, state, time, step, coefficients, tolerance, matrix, m
             hinges, pins = joint_reactions(
                 rotations, jacobians, angular_velocities, bias, centres, masses, forces, x
             )
-            return True, new_state, hinges, pins
+            return True, new_state, hinges, pins, elements
         if matrix_step[0] != step or (size > 0.5 * previous and not rebuilt):
             # no matrix for this step size, or a stale one that no longer contracts
             gain = step**2 * coefficients[3] * (1.0 - coefficients[1]) / (1.0 - coefficients[0])
@@ -153,12 +154,12 @@ def newton(system, inputs, state, time, step, coefficients, tolerance, matrix, m
         previous = size
         work[ITERATIONS] += 1
         x = x - np.linalg.solve(matrix, r)
-    return False, state, np.zeros((2, 3)), np.zeros((2, 3))
+    return False, state, np.zeros((2, 3)), np.zeros((2, 3)), np.zeros((4, SHARE_OUTPUTS))
 
 
 @compiled
 def advance(system, inputs, state, time, step, coefficients, tolerance, matrix, matrix_step, work):
-    """The state after ``step`` from ``time``: (converged, state, hinges, pins).
+    """The state after ``step`` from ``time``: (converged, state, hinges, pins, elements).
 
     A step whose Newton fails is never accepted: it is taken again as 2, 4, ... up to
     ``2**MAXIMUM_HALVINGS`` sub-steps from its start.
@@ -169,9 +170,10 @@ def advance(system, inputs, state, time, step, coefficients, tolerance, matrix, 
         current = state
         hinges = np.zeros((2, 3))
         pins = np.zeros((2, 3))
+        elements = np.zeros((4, SHARE_OUTPUTS))
         converged = True
         for index in range(count):
-            converged, current, hinges, pins = newton(
+            converged, current, hinges, pins, elements = newton(
                 system,
                 inputs,
                 current,
@@ -189,8 +191,8 @@ def advance(system, inputs, state, time, step, coefficients, tolerance, matrix, 
             work[STEPS] += 1
             if count > 1:
                 work[SUBSTEPS] += count
-            return True, current, hinges, pins
-    return False, state, np.zeros((2, 3)), np.zeros((2, 3))
+            return True, current, hinges, pins, elements
+    return False, state, np.zeros((2, 3)), np.zeros((2, 3)), np.zeros((4, SHARE_OUTPUTS))
 
 
 @compiled
@@ -216,7 +218,7 @@ def run_steps(
         states[3] = velocity
         times = np.array([start, step])
         step_inputs = (trench, trench_count, trench_slope, commands, line, states, times)
-        converged, current, _, _ = advance(
+        converged, current, _, _, _ = advance(
             system,
             step_inputs,
             current,

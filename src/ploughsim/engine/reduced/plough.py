@@ -33,6 +33,7 @@ from ploughsim.engine.reduced.equations import (
     mass_matrix_and_bias,
     tree_kinematics,
 )
+from ploughsim.engine.reduced.evaluations import CompiledEvaluations
 from ploughsim.engine.reduced.integrator import (
     MAXIMUM_HALVINGS,
     AlphaCoefficients,
@@ -104,9 +105,10 @@ class ReducedPlough(EngineInputs):
     ):
         super().__init__(model, settings, vessel_start, depth_cylinder_commands, vessel_motion)
         self.floor = floor
-        # the recorder asks the engine for loads it already evaluated; this engine keeps
-        # none per element, so the recorder evaluates them (measured in the benchmark)
+        # the recorder asks the engine for the element loads it already evaluated: the
+        # compiled step hands them over; the Python load path keeps none
         self.last_evaluations = LastEvaluations()
+        self._current: tuple | None = None  # kinematics of the current state, once
         geometry = model.geometry
         constants = self._constants = body_constants(geometry)
         self.locked = locked_coordinates(geometry)
@@ -139,6 +141,7 @@ class ReducedPlough(EngineInputs):
         self.trench = getattr(floor, "__self__", None)
         self.compiled = compiled_case(model) and isinstance(self.trench, TrenchProfile)
         if self.compiled:
+            self.last_evaluations = CompiledEvaluations()
             self._system = (
                 *self._tree,
                 constants.centres_of_gravity,
@@ -239,11 +242,12 @@ class ReducedPlough(EngineInputs):
             if result is None:
                 return False
             self._state = result
+            self._current = None
             self._reactions = self._joint_reactions(result.accelerations)
             return True
         state = self._state
         packed = np.array([state.q, state.rates, state.accelerations, state.algorithmic])
-        converged, packed, hinges, pins = compiled_advance(
+        converged, packed, hinges, pins, elements = compiled_advance(
             self._system,
             self._step_inputs(time, step),
             packed,
@@ -259,7 +263,23 @@ class ReducedPlough(EngineInputs):
             return False
         self._state = StepState(packed[0], packed[1], packed[2], packed[3])
         self._reactions = (hinges, pins)
+        self._current = None
+        positions, _, velocities = self._current_kinematics()
+        self.last_evaluations.update(elements, positions, velocities)
         return True
+
+    def _current_kinematics(self, full: bool = False) -> tuple:
+        """Positions, velocities (and with ``full`` the rotations and angular velocities)
+        of the current state, computed once per accepted state."""
+        if self._current is None:
+            positions, rotations, _, velocities, angular_velocities, _ = self._kinematics(
+                self._state.q, self._state.rates
+            )
+            self._current = (positions, rotations, velocities, angular_velocities)
+        positions, rotations, velocities, angular_velocities = self._current
+        if full:
+            return positions, rotations, velocities, angular_velocities
+        return positions, rotations, velocities
 
     # ---- the adapter interface --------------------------------------------------
     def set_depth_cylinder_commands(self, lengths: tuple[float, float]) -> None:
@@ -276,9 +296,7 @@ class ReducedPlough(EngineInputs):
 
     def state(self, time: float) -> EngineState:
         """The current state of every body (world frame) and the joint reactions."""
-        positions, rotations, _, velocities, angular_velocities, _ = self._kinematics(
-            self._state.q, self._state.rates
-        )
+        positions, rotations, velocities, angular_velocities = self._current_kinematics(True)
         poses = [Pose(positions[b], rotations[b]) for b in range(6)]
         motions = [BodyMotion(velocities[b], angular_velocities[b]) for b in range(6)]
         configuration = Configuration(

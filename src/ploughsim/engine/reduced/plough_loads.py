@@ -39,6 +39,11 @@ SAND, CLAY = 0.0, 1.0
 # indices into the per-step ``line`` vector: stiffness EA/L0, L0, damping, payout rate
 LINE_STIFFNESS, LINE_LENGTH, LINE_DAMPING, LINE_PAYOUT = 0, 1, 2, 3
 
+# the ``elements`` output of plough_loads: each shoe's and the heel's contact outputs
+# (ploughsim.laws.contact.body_points_contact's 13 values), then the share's
+ELEMENT_OUTPUTS = 13
+SHARE_ROW = 3  # share depth, static, rate, vertical, then share_force_law's 10 values
+SHARE_OUTPUTS = 14
 _NO_HEIGHTS = np.zeros(0)
 _NO_NORMALS = np.zeros((0, 3))
 
@@ -148,7 +153,10 @@ def plough_loads(
     vessel_position,
     vessel_velocity,
 ):
-    """Force (6, 3) and torque (6, 3) on every body, world axes [N, N m].
+    """Force (6, 3) and torque (6, 3) on every body, world axes [N, N m], and the elements'
+    outputs (4, 14): rows 0 and 1 the shoes', row 2 the heel's contact outputs
+    (:func:`ploughsim.laws.contact.body_points_contact`, 13 values), row 3 the share's
+    depth, static and rate resistance, vertical force and :func:`share_force_law`'s values.
 
     Parameters
     ----------
@@ -187,6 +195,7 @@ def plough_loads(
     ) = model_arrays
     force = np.zeros((6, 3))
     torque = np.zeros((6, 3))
+    elements = np.zeros((4, SHARE_OUTPUTS))
     apply_weights(positions, rotations, centres_of_gravity, weights, force, torque)
     for side in range(2):
         arm, shoe = 2 + side, 4 + side
@@ -207,6 +216,8 @@ def plough_loads(
         for axis in range(3):
             force[shoe, axis] += out[axis]
             torque[shoe, axis] += out[3 + axis]
+        for index in range(ELEMENT_OUTPUTS):
+            elements[side, index] = out[index]
         if laws[HAS_STOPS] != 0.0:
             # the pitch from (R_arm^T R_shoe)[0, 2] and [0, 0], as shoe_pitch() takes it
             sine = cosine = 0.0
@@ -267,6 +278,8 @@ def plough_loads(
     for axis in range(3):
         force[0, axis] += out[axis]
         torque[0, axis] += out[3 + axis]
+    for index in range(ELEMENT_OUTPUTS):
+        elements[2, index] = out[index]
     depth = terrain_point(terrain, tip[0], tip[1])[0] - tip[2]
     heading_x, heading_y = rotation[0, 0], rotation[1, 0]
     heading = math.sqrt(heading_x * heading_x + heading_y * heading_y)
@@ -296,6 +309,12 @@ def plough_loads(
     for axis in range(3):
         force[0, axis] += share[axis]
         torque[0, axis] += share[3 + axis]
+    elements[SHARE_ROW, 0] = depth
+    elements[SHARE_ROW, 1] = static
+    elements[SHARE_ROW, 2] = rate_term
+    elements[SHARE_ROW, 3] = vertical
+    for index in range(10):
+        elements[SHARE_ROW, 4 + index] = share[index]
 
     for side in range(2):
         two_pin_cylinder(
@@ -364,4 +383,4 @@ def plough_loads(
             tension * chord[1] / distance,
             tension * chord[2] / distance,
         )
-    return force, torque
+    return force, torque, elements
