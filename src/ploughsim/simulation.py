@@ -22,6 +22,7 @@ from ploughsim.cosimulation.settings import CoSimulationSettings
 from ploughsim.cosimulation.step import CoSimulationStep
 from ploughsim.deck.loader import Scenario
 from ploughsim.engine.exudyn_adapter import EngineSettings, ExudynPlough
+from ploughsim.engine.reduced import CompiledEngineSettings, ReducedPlough
 from ploughsim.interruption import StopRequest
 from ploughsim.model.trench import TrenchProfile
 from ploughsim.model.winch import Winch
@@ -63,7 +64,8 @@ def simulate(
     """
     start = prepare_run_start(scenario)
     model, run_model, steady = start.model, start.run_model, start.steady
-    settings = EngineSettings(
+    compiled = model.solver.engine == "compiled"
+    settings = (CompiledEngineSettings if compiled else EngineSettings)(
         model.solver.time_step,
         model.solver.duration,
         model.solver.spectral_radius,
@@ -76,7 +78,7 @@ def simulate(
     trench = TrenchProfile(
         tip[0], tip[2], slope=float(slope_x), cross_slope=float(slope_y), start_y=float(tip[1])
     )
-    engine = ExudynPlough(
+    engine = (ReducedPlough if compiled else ExudynPlough)(
         run_model,
         steady.coordinates,
         (steady.depth_cylinder_command,) * 2,

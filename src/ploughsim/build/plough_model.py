@@ -120,6 +120,7 @@ def build_plough_model(scenario: Scenario) -> PloughModel:
             deck.solver.newton_absolute_tolerance,
             record_interval(deck),
             deck.solver.hinges,
+            deck.solver.engine,
         ),
         depth_control=build_depth_control(deck),
         steering_control=build_steering_control(deck),

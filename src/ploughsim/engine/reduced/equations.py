@@ -1,0 +1,399 @@
+r"""Equations of motion of the plough's fixed tree in its eleven joint coordinates (compiled).
+
+The tree and its coordinates are those of :mod:`ploughsim.model.geometry`:
+
+    q = [x, y, z, roll, pitch, yaw, steering, arm_port, arm_starboard,
+         shoe_pitch_port, shoe_pitch_starboard]
+
+Bodies (in order: body, frame, arm port, arm starboard, shoe port, shoe starboard) hang
+on the coordinates as
+
+    body   R_0 = R_z(yaw) R_y(-pitch) R_x(roll),   p_0 = (x, y, z)
+    frame  R_1 = R_0 R_z(q_6),                     p_1 = p_0 + R_0 pivot
+    arm s  R_a = R_1 R_y(q_{7+s}),                 p_a = p_1 + R_1 hinge_s
+    shoe s R_s = R_a R_y(q_{9+s}),                 p_s = p_a + R_a pin_s
+
+Kinematics (derived, not recursive; Featherstone 2008, sec. 2.10 and 4.1): every
+rotational coordinate k turns its descendants about a world axis :math:`a_k` through a
+point :math:`o_k`, so the geometric Jacobian of a point :math:`p` of a descendant body
+has the column :math:`a_k \times (p - o_k)` (linear) and :math:`a_k` (angular); a
+translational coordinate has the column :math:`e_k` and no angular part. The velocity
+product ("bias") accelerations with :math:`\ddot q = 0` follow by differentiating the
+columns in time, with :math:`\dot a_k = \omega_{c,k} \times a_k` for the angular velocity
+:math:`\omega_{c,k}` of the frame that carries axis k:
+
+.. math::
+
+    \dot J \dot q = \sum_k \dot q_k\,\big[\dot a_k \times (p - o_k)
+                    + a_k \times (\dot p - \dot o_k)\big], \qquad
+    \dot\omega_{bias} = \sum_k \dot q_k\,\dot a_k .
+
+Mass matrix and velocity-product forces (Lagrange's equations written as Kane's:
+projection of Newton-Euler on the Jacobians)
+
+.. math::
+
+    M = \sum_b m_b J_{c,b}^T J_{c,b} + J_{\omega,b}^T I_b J_{\omega,b}, \qquad
+    c = \sum_b m_b J_{c,b}^T a_{c,b}^{bias}
+        + J_{\omega,b}^T (I_b \dot\omega_b^{bias} + \omega_b \times I_b \omega_b),
+
+with :math:`J_{c,b}` the Jacobian of the CG, :math:`I_b = R_b I_b^{local} R_b^T` the
+world inertia about the CG, and the generalised forces of the loads (force :math:`F_b` at
+the reference point, torque :math:`T_b` about it, world axes)
+:math:`Q = \sum_b J_{p,b}^T F_b + J_{\omega,b}^T T_b`. The motion is
+:math:`M\ddot q + c = Q`.
+
+All functions take and return plain arrays and are compiled once (numba, cached on disk
+by :mod:`ploughsim.engine.reduced.compiled`, no fastmath: bitwise repeatable runs).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ploughsim.engine.reduced.compiled import compiled
+
+#: Coordinate count and body count of the tree.
+COORDINATES = 11
+BODIES = 6
+#: ANCESTORS[b, k]: whether coordinate k moves body b.
+ANCESTORS = np.zeros((BODIES, COORDINATES), dtype=np.bool_)
+ANCESTORS[:, :7] = True
+ANCESTORS[0, 6] = False
+ANCESTORS[2, 7] = ANCESTORS[4, 7] = ANCESTORS[4, 9] = True
+ANCESTORS[3, 8] = ANCESTORS[5, 8] = ANCESTORS[5, 10] = True
+
+
+@compiled
+def _cross(a0, a1, a2, b0, b1, b2):
+    # a tuple, not an array: no allocation in the inner loops
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+@compiled
+def rotate(rotation, v0, v1, v2):
+    """rotation @ (v0, v1, v2) as a tuple (no BLAS call for a 3-vector)."""
+    return (
+        rotation[0, 0] * v0 + rotation[0, 1] * v1 + rotation[0, 2] * v2,
+        rotation[1, 0] * v0 + rotation[1, 1] * v1 + rotation[1, 2] * v2,
+        rotation[2, 0] * v0 + rotation[2, 1] * v1 + rotation[2, 2] * v2,
+    )
+
+
+@compiled
+def _world_inertia(rotation, inertia):
+    """R I R^T (3, 3), written out: numba's matmul calls BLAS, slow on 3 x 3."""
+    turned = np.empty((3, 3))
+    for row in range(3):
+        for column in range(3):
+            turned[row, column] = (
+                rotation[row, 0] * inertia[0, column]
+                + rotation[row, 1] * inertia[1, column]
+                + rotation[row, 2] * inertia[2, column]
+            )
+    world = np.empty((3, 3))
+    for row in range(3):
+        for column in range(3):
+            world[row, column] = (
+                turned[row, 0] * rotation[column, 0]
+                + turned[row, 1] * rotation[column, 1]
+                + turned[row, 2] * rotation[column, 2]
+            )
+    return world
+
+
+@compiled
+def _turn(rotation, axis, angle, out):
+    """out = rotation @ R_axis(angle) for axis 0 (x), 1 (y) or 2 (z)."""
+    c, s = math.cos(angle), math.sin(angle)
+    for row in range(3):
+        r0, r1, r2 = rotation[row, 0], rotation[row, 1], rotation[row, 2]
+        if axis == 0:
+            out[row, 0], out[row, 1], out[row, 2] = r0, r1 * c + r2 * s, -r1 * s + r2 * c
+        elif axis == 1:
+            out[row, 0], out[row, 1], out[row, 2] = r0 * c - r2 * s, r1, r0 * s + r2 * c
+        else:
+            out[row, 0], out[row, 1], out[row, 2] = r0 * c + r1 * s, -r0 * s + r1 * c, r2
+
+
+@compiled
+def _place(positions, rotations, parent, child, local):
+    """positions[child] = positions[parent] + rotations[parent] @ local."""
+    for row in range(3):
+        positions[child, row] = positions[parent, row] + (
+            rotations[parent, row, 0] * local[0]
+            + rotations[parent, row, 1] * local[1]
+            + rotations[parent, row, 2] * local[2]
+        )
+
+
+@compiled
+def tree_kinematics(q, rates, ancestors, pivot, hinges, pins):
+    """Poses, Jacobians, velocities and bias accelerations of the six reference points.
+
+    Parameters
+    ----------
+    q, rates : ndarray (11,)
+        Generalised coordinates and their rates [m, rad; m/s, rad/s].
+    ancestors : ndarray (6, 11) of bool
+        :data:`ANCESTORS`.
+    pivot : ndarray (3,)
+        Steering pivot, body local [m].
+    hinges, pins : ndarray (2, 3)
+        Arm hinges (frame local) and shoe pins (arm local) [m].
+
+    Returns
+    -------
+    positions (6, 3), rotations (6, 3, 3), jacobians (6, 6, 11) (rows: linear velocity
+    of the reference point, then angular velocity), velocities (6, 3), angular
+    velocities (6, 3), bias (6, 6) (linear then angular acceleration at zero
+    :math:`\\ddot q`) [m, -, -, m/s, rad/s, m/s2 and rad/s2].
+    """
+    positions = np.zeros((6, 3))
+    rotations = np.zeros((6, 3, 3))
+    work = np.zeros((3, 3))
+    yaw_rotation = np.eye(3)
+    _turn(np.eye(3), 2, q[5], yaw_rotation)
+    _turn(yaw_rotation, 1, -q[4], work)
+    _turn(work, 0, q[3], rotations[0])
+    positions[0, 0], positions[0, 1], positions[0, 2] = q[0], q[1], q[2]
+    _turn(rotations[0], 2, q[6], rotations[1])
+    _place(positions, rotations, 0, 1, pivot)
+    for side in range(2):
+        arm, shoe = 2 + side, 4 + side
+        _turn(rotations[1], 1, q[7 + side], rotations[arm])
+        _place(positions, rotations, 1, arm, hinges[side])
+        _turn(rotations[arm], 1, q[9 + side], rotations[shoe])
+        _place(positions, rotations, arm, shoe, pins[side])
+
+    # axis a_k of each rotational coordinate, and the body whose reference point is o_k
+    axes = np.zeros((11, 3))
+    origin_body = np.zeros(11, dtype=np.int64)
+    for row in range(3):
+        axes[3, row] = rotations[0, row, 0]
+        axes[6, row] = rotations[0, row, 2]
+        for side in range(2):
+            axes[7 + side, row] = rotations[1, row, 1]
+            axes[9 + side, row] = rotations[2 + side, row, 1]
+    axes[4, 0] = -yaw_rotation[0, 1]
+    axes[4, 1] = -yaw_rotation[1, 1]
+    axes[5, 2] = 1.0
+    origin_body[6] = 1
+    for side in range(2):
+        origin_body[7 + side] = 2 + side
+        origin_body[9 + side] = 4 + side
+
+    jacobians = np.zeros((6, 6, 11))
+    velocities = np.zeros((6, 3))
+    angular_velocities = np.zeros((6, 3))
+    for body in range(6):
+        for k in range(3):
+            jacobians[body, k, k] = 1.0
+            velocities[body, k] = rates[k]
+        for k in range(3, 11):
+            if ancestors[body, k]:
+                origin = origin_body[k]
+                linear = _cross(
+                    axes[k, 0],
+                    axes[k, 1],
+                    axes[k, 2],
+                    positions[body, 0] - positions[origin, 0],
+                    positions[body, 1] - positions[origin, 1],
+                    positions[body, 2] - positions[origin, 2],
+                )
+                for row in range(3):
+                    jacobians[body, row, k] = linear[row]
+                    jacobians[body, 3 + row, k] = axes[k, row]
+                    velocities[body, row] += linear[row] * rates[k]
+                    angular_velocities[body, row] += axes[k, row] * rates[k]
+
+    # carrier angular velocity of each axis, and the axes' rates a_k' = w_c x a_k
+    carriers = np.zeros((11, 3))
+    for row in range(3):
+        carriers[3, row] = rates[5] * axes[5, row] + rates[4] * axes[4, row]
+        carriers[4, row] = rates[5] * axes[5, row]
+        carriers[6, row] = angular_velocities[0, row]
+        for side in range(2):
+            carriers[7 + side, row] = angular_velocities[1, row]
+            carriers[9 + side, row] = angular_velocities[2 + side, row]
+    axis_rates = np.zeros((11, 3))
+    for k in range(3, 11):
+        turned = _cross(
+            carriers[k, 0], carriers[k, 1], carriers[k, 2], axes[k, 0], axes[k, 1], axes[k, 2]
+        )
+        for row in range(3):
+            axis_rates[k, row] = turned[row]
+
+    bias = np.zeros((6, 6))
+    for body in range(6):
+        for k in range(3, 11):
+            if ancestors[body, k] and rates[k] != 0.0:
+                origin = origin_body[k]
+                arm = (
+                    positions[body, 0] - positions[origin, 0],
+                    positions[body, 1] - positions[origin, 1],
+                    positions[body, 2] - positions[origin, 2],
+                )
+                relative = (
+                    velocities[body, 0] - velocities[origin, 0],
+                    velocities[body, 1] - velocities[origin, 1],
+                    velocities[body, 2] - velocities[origin, 2],
+                )
+                first = _cross(
+                    axis_rates[k, 0], axis_rates[k, 1], axis_rates[k, 2], arm[0], arm[1], arm[2]
+                )
+                second = _cross(
+                    axes[k, 0],
+                    axes[k, 1],
+                    axes[k, 2],
+                    relative[0],
+                    relative[1],
+                    relative[2],
+                )
+                for row in range(3):
+                    bias[body, row] += rates[k] * (first[row] + second[row])
+                    bias[body, 3 + row] += rates[k] * axis_rates[k, row]
+    return positions, rotations, jacobians, velocities, angular_velocities, bias
+
+
+@compiled
+def _centre_of_gravity_terms(rotation, jacobian, omega, bias, local):
+    """Lever R c (3,), CG Jacobian (3, 11) and the CG's bias acceleration (3,)."""
+    lever = rotate(rotation, local[0], local[1], local[2])
+    cg_jacobian = np.empty((3, jacobian.shape[1]))
+    for k in range(jacobian.shape[1]):
+        turned = _cross(
+            jacobian[3, k], jacobian[4, k], jacobian[5, k], lever[0], lever[1], lever[2]
+        )
+        for row in range(3):
+            cg_jacobian[row, k] = jacobian[row, k] + turned[row]
+    spin = _cross(omega[0], omega[1], omega[2], lever[0], lever[1], lever[2])
+    centripetal = _cross(omega[0], omega[1], omega[2], spin[0], spin[1], spin[2])
+    tangential = _cross(bias[3], bias[4], bias[5], lever[0], lever[1], lever[2])
+    cg_bias = np.empty(3)
+    for row in range(3):
+        cg_bias[row] = bias[row] + tangential[row] + centripetal[row]
+    return lever, cg_jacobian, cg_bias
+
+
+@compiled
+def mass_matrix_and_bias(
+    rotations, jacobians, angular_velocities, bias, centres_of_gravity, masses, inertias
+):
+    """Mass matrix M (11, 11) [kg, kg m, kg m2] and velocity-product forces c (11,) [N, N m].
+
+    Parameters
+    ----------
+    rotations, jacobians, angular_velocities, bias
+        From :func:`tree_kinematics`.
+    centres_of_gravity : ndarray (6, 3)
+        CG of each body in its local frame [m].
+    masses : ndarray (6,)
+        Masses in air [kg] (the plough's inertia; buoyancy acts on weight only).
+    inertias : ndarray (6, 3, 3)
+        Inertia tensors about the CGs, local axes [kg m2].
+    """
+    size = jacobians.shape[2]
+    mass_matrix = np.zeros((size, size))
+    velocity_forces = np.zeros(size)
+    for body in range(6):
+        rotation = rotations[body]
+        jacobian = jacobians[body]
+        omega = angular_velocities[body]
+        _, cg_jacobian, cg_bias = _centre_of_gravity_terms(
+            rotation, jacobian, omega, bias[body], centres_of_gravity[body]
+        )
+        world_inertia = _world_inertia(rotation, inertias[body])
+        # I J_omega (3, 11) and the inertial torque I alpha_bias + w x I w
+        weighted = np.zeros((3, size))
+        for row in range(3):
+            for k in range(size):
+                weighted[row, k] = (
+                    world_inertia[row, 0] * jacobian[3, k]
+                    + world_inertia[row, 1] * jacobian[4, k]
+                    + world_inertia[row, 2] * jacobian[5, k]
+                )
+        spin = rotate(world_inertia, omega[0], omega[1], omega[2])
+        gyroscopic = _cross(omega[0], omega[1], omega[2], spin[0], spin[1], spin[2])
+        inertial_torque = rotate(world_inertia, bias[body, 3], bias[body, 4], bias[body, 5])
+        mass = masses[body]
+        for i in range(size):
+            if jacobian[3, i] == 0.0 and jacobian[4, i] == 0.0 and jacobian[5, i] == 0.0:
+                if cg_jacobian[0, i] == 0.0 and cg_jacobian[1, i] == 0.0:
+                    if cg_jacobian[2, i] == 0.0:
+                        continue  # coordinate i does not move this body
+            for j in range(size):
+                total = 0.0
+                for row in range(3):
+                    total += mass * cg_jacobian[row, i] * cg_jacobian[row, j]
+                    total += jacobian[3 + row, i] * weighted[row, j]
+                mass_matrix[i, j] += total
+            force = 0.0
+            for row in range(3):
+                force += mass * cg_jacobian[row, i] * cg_bias[row]
+                force += jacobian[3 + row, i] * (inertial_torque[row] + gyroscopic[row])
+            velocity_forces[i] += force
+    return mass_matrix, velocity_forces
+
+
+@compiled
+def generalised_forces(jacobians, forces, torques):
+    """Q = sum_b J_p,b^T F_b + J_omega,b^T T_b (11,) [N, N m] from world loads at the points."""
+    size = jacobians.shape[2]
+    total = np.zeros(size)
+    for body in range(6):
+        for k in range(size):
+            for row in range(3):
+                total[k] += jacobians[body, row, k] * forces[body, row]
+                total[k] += jacobians[body, 3 + row, k] * torques[body, row]
+    return total
+
+
+@compiled
+def centre_of_gravity_accelerations(
+    rotations, jacobians, angular_velocities, bias, centres_of_gravity, accelerations
+):
+    """Linear acceleration of every CG (6, 3) [m/s2] for the coordinate accelerations."""
+    result = np.zeros((6, 3))
+    for body in range(6):
+        _, cg_jacobian, cg_bias = _centre_of_gravity_terms(
+            rotations[body],
+            jacobians[body],
+            angular_velocities[body],
+            bias[body],
+            centres_of_gravity[body],
+        )
+        result[body] = cg_jacobian @ accelerations + cg_bias
+    return result
+
+
+@compiled
+def joint_reactions(
+    rotations,
+    jacobians,
+    angular_velocities,
+    bias,
+    centres_of_gravity,
+    masses,
+    forces,
+    accelerations,
+):
+    """Hinge forces (arm on frame) and pin forces (shoe on arm), world, (2, 3) each [N].
+
+    Newton's second law on the sub-tree beyond a joint: the joint's force on the sub-tree
+    is the sum of :math:`m a_{cg}` less the external forces on it, so the force the
+    sub-tree exerts back on its parent is :math:`\\sum (F_{ext} - m\\,a_{cg})` over the
+    sub-tree (an arm and its shoe for a hinge, the shoe for a pin).
+    """
+    cg_accelerations = centre_of_gravity_accelerations(
+        rotations, jacobians, angular_velocities, bias, centres_of_gravity, accelerations
+    )
+    hinges = np.zeros((2, 3))
+    pins = np.zeros((2, 3))
+    for side in range(2):
+        arm, shoe = 2 + side, 4 + side
+        pins[side] = forces[shoe] - masses[shoe] * cg_accelerations[shoe]
+        hinges[side] = pins[side] + forces[arm] - masses[arm] * cg_accelerations[arm]
+    return hinges, pins

@@ -1,0 +1,325 @@
+"""The compiled plough engine (``solver.engine = "compiled"``): the adapter the run uses.
+
+:class:`ReducedPlough` offers what :mod:`ploughsim.simulation` and
+:mod:`ploughsim.cosimulation` use of :class:`ploughsim.engine.exudyn_adapter.ExudynPlough`
+(``model``, ``settings``, ``vessel_motion``, the cylinder commands and their setters,
+``last_evaluations``, ``current_time``, ``state``, ``run``), so the co-simulation step,
+controllers, trench profile and recording run unchanged on either engine.
+
+The equations of motion are those of :mod:`ploughsim.engine.reduced.equations` (eleven
+joint coordinates, compiled), stepped by :mod:`ploughsim.engine.reduced.integrator`.
+The loads come from :func:`ploughsim.model.loads.evaluate_loads`, the one set of laws
+the steady solver and the recorder use (they call the compiled laws of
+:mod:`ploughsim.laws`), so both engines see the same forces. Joint reactions are
+recovered from the solved accelerations by Newton's law on the sub-tree beyond each
+joint (docs/engine.md).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ploughsim.engine.exudyn_adapter import EngineSettings, EngineState, LastEvaluations
+from ploughsim.engine.inputs import EngineInputs
+from ploughsim.engine.reduced.compiled_step import advance as compiled_advance
+from ploughsim.engine.reduced.equations import (
+    ANCESTORS,
+    generalised_forces,
+    joint_reactions,
+    mass_matrix_and_bias,
+    tree_kinematics,
+)
+from ploughsim.engine.reduced.evaluations import CompiledEvaluations
+from ploughsim.engine.reduced.integrator import (
+    MAXIMUM_HALVINGS,
+    AlphaCoefficients,
+    GeneralisedAlpha,
+    StepState,
+)
+from ploughsim.engine.reduced.plough_loads import (
+    compiled_case,
+    law_parameters,
+    load_model_arrays,
+)
+from ploughsim.model.geometry import COORDINATE_COUNT, SHOE_PITCH, Configuration, Pose
+from ploughsim.model.loads import BodyMotion, body_constants, evaluate_loads
+from ploughsim.model.trench import TrenchProfile
+
+ENGINE_NAME = "ploughsim reduced-coordinate engine (numba)"
+
+
+@dataclass(frozen=True)
+class CompiledEngineSettings(EngineSettings):
+    """Integrator settings of the compiled engine; stored with every result.
+
+    ``hinges`` is kept for the deck's sake: in joint coordinates the hinges are exact.
+    """
+
+    def as_json(self) -> str:
+        return json.dumps(
+            {
+                "engine": ENGINE_NAME,
+                "integrator": "implicit generalised-alpha in 11 joint coordinates",
+                "time_step_s": self.time_step,
+                "duration_s": self.duration,
+                "spectral_radius": self.spectral_radius,
+                "newton_absolute_tolerance_N": self.newton_absolute_tolerance,
+                "modified_newton": True,
+                "hinges": "exact (joint coordinates)",
+                "skid_shoes": "on pins with penalty pitch stops, or rigid (coordinate locked)",
+            }
+        )
+
+
+def locked_coordinates(geometry) -> np.ndarray:
+    """Which of the eleven coordinates are held: the shoe pitches of rigid shoes."""
+    locked = np.zeros(COORDINATE_COUNT, dtype=bool)
+    if geometry.shoe_mount == "rigid":
+        locked[SHOE_PITCH:] = True
+    return locked
+
+
+class ReducedPlough(EngineInputs):
+    """The plough in joint coordinates, from a model and an initial configuration.
+
+    Parameters are those of :class:`ploughsim.engine.exudyn_adapter.ExudynPlough`. Where
+    every law of the model has a compiled form and the heel bears on a
+    :class:`~ploughsim.model.trench.TrenchProfile`, each step is one compiled call
+    (:mod:`ploughsim.engine.reduced.compiled_step`); otherwise the same integrator runs
+    in Python with :func:`~ploughsim.model.loads.evaluate_loads` as its load function.
+    """
+
+    def __init__(
+        self,
+        model,
+        initial,
+        depth_cylinder_commands,
+        vessel_start,
+        floor,
+        settings,
+        vessel_motion=None,
+    ):
+        super().__init__(model, settings, vessel_start, depth_cylinder_commands, vessel_motion)
+        self.floor = floor
+        # the recorder asks the engine for the element loads it already evaluated: the
+        # compiled step hands them over; the Python load path keeps none
+        self.last_evaluations = LastEvaluations()
+        self._current: tuple | None = None  # kinematics of the current state, once
+        geometry = model.geometry
+        constants = self._constants = body_constants(geometry)
+        self.locked = locked_coordinates(geometry)
+        self._tree = (
+            ANCESTORS,
+            np.asarray(geometry.pivot, float),
+            np.array(geometry.hinges, float),
+            np.array(geometry.shoe_pins, float),
+        )
+        q = np.zeros(COORDINATE_COUNT)
+        start = np.asarray(initial, float)
+        q[: start.size] = start
+        rates = np.zeros(COORDINATE_COUNT)
+        rates[0] = model.speed  # every body moves with the tow speed at the start
+        self.time = 0.0
+        self.coefficients = AlphaCoefficients.of(settings.spectral_radius)
+        self.integrator = GeneralisedAlpha(
+            self._residual, self.coefficients, settings.newton_absolute_tolerance
+        )
+        self._last: tuple | None = None  # kinematics and loads of the last residual
+        mass_matrix, velocity_forces, forces = self._equations(q, rates, 0.0)
+        free = ~self.locked
+        accelerations = np.zeros(COORDINATE_COUNT)
+        accelerations[free] = np.linalg.solve(
+            mass_matrix[np.ix_(free, free)], (forces - velocity_forces)[free]
+        )
+        self._state = StepState(q, rates, accelerations, accelerations.copy())
+        self._start = self._state  # kept for benchmarks/compiled_engine_speed.py's floor
+        self._reactions = self._joint_reactions(accelerations)
+        self.trench = getattr(floor, "__self__", None)
+        self.compiled = compiled_case(model) and isinstance(self.trench, TrenchProfile)
+        if self.compiled:
+            self.last_evaluations = CompiledEvaluations()
+            self._system = (
+                *self._tree,
+                constants.centres_of_gravity,
+                constants.masses,
+                constants.inertias,
+                self.locked,
+                load_model_arrays(geometry, constants),
+                law_parameters(model),
+                np.ascontiguousarray(model.heel_and_share.seabed.table, dtype=float),
+            )
+            k = self.coefficients
+            self._coefficients = np.array([k.alpha_m, k.alpha_f, k.gamma, k.beta])
+            self._matrix = np.zeros((COORDINATE_COUNT, COORDINATE_COUNT))
+            self._matrix_step = np.zeros(1)
+            self.work = np.zeros(5, dtype=np.int64)
+
+    # ---- equations -------------------------------------------------------------
+    def _kinematics(self, q: np.ndarray, rates: np.ndarray):
+        return tree_kinematics(q, rates, *self._tree)
+
+    def _loads(self, kinematics, time: float):
+        positions, rotations, _, velocities, angular_velocities, _ = kinematics
+        poses = [Pose(positions[b], rotations[b]) for b in range(6)]
+        configuration = Configuration(
+            poses[0], poses[1], (poses[2], poses[3]), (poses[4], poses[5])
+        )
+        motions = [BodyMotion(velocities[b], angular_velocities[b]) for b in range(6)]
+        vessel_position, vessel_velocity = self.vessel_motion(time)
+        return evaluate_loads(
+            self.model,
+            configuration,
+            motions,
+            self.floor,
+            self.depth_cylinder_commands,
+            vessel_position,
+            vessel_velocity,
+            self.steering_cylinder_commands,
+        )
+
+    def _equations(self, q, rates, time):
+        kinematics = self._kinematics(q, rates)
+        _, rotations, jacobians, _, angular_velocities, bias = kinematics
+        constants = self._constants
+        mass_matrix, velocity_forces = mass_matrix_and_bias(
+            rotations,
+            jacobians,
+            angular_velocities,
+            bias,
+            constants.centres_of_gravity,
+            constants.masses,
+            constants.inertias,
+        )
+        loads = self._loads(kinematics, time)
+        forces = generalised_forces(jacobians, loads.force, loads.torque)
+        self._last = (kinematics, loads.force)
+        return mass_matrix, velocity_forces, forces
+
+    def _residual(self, q, rates, accelerations, time):
+        mass_matrix, velocity_forces, forces = self._equations(q, rates, time)
+        result = mass_matrix @ accelerations + velocity_forces - forces
+        result[self.locked] = accelerations[self.locked]  # a held coordinate stays put
+        return result
+
+    def _joint_reactions(self, accelerations: np.ndarray):
+        """Hinge forces (arm on frame) and pin forces (shoe on arm) at the last residual."""
+        (_, rotations, jacobians, _, angular_velocities, bias), forces = self._last
+        constants = self._constants
+        return joint_reactions(
+            rotations,
+            jacobians,
+            angular_velocities,
+            bias,
+            constants.centres_of_gravity,
+            constants.masses,
+            forces,
+            accelerations,
+        )
+
+    def _step_inputs(self, time: float, step: float) -> tuple:
+        """The compiled step's inputs: trench, commands, line and vessel for this step."""
+        trench, line = self.trench, self.model.towline
+        start_position, start_velocity = self.vessel_motion(time)
+        end_position, end_velocity = self.vessel_motion(time + step)
+        return (
+            (trench._x, trench._z, trench._y, trench._cross),
+            trench._count,
+            float(trench.slope),
+            np.array([*self.depth_cylinder_commands, *self.steering_cylinder_commands]),
+            np.array([line.stiffness, line.unstretched_length, line.damping, line.payout_rate]),
+            np.array([start_position, start_velocity, end_position, end_velocity], float),
+            np.array([time, step]),
+        )
+
+    def _advance(self, time: float, step: float) -> bool:
+        """Take one step from ``time``; False when even its sub-steps do not converge."""
+        if not self.compiled:
+            result = self.integrator.advance(self._state, time, step)
+            if result is None:
+                return False
+            self._state = result
+            self._current = None
+            self._reactions = self._joint_reactions(result.accelerations)
+            return True
+        state = self._state
+        packed = np.array([state.q, state.rates, state.accelerations, state.algorithmic])
+        converged, packed, hinges, pins, elements = compiled_advance(
+            self._system,
+            self._step_inputs(time, step),
+            packed,
+            time,
+            step,
+            self._coefficients,
+            float(self.settings.newton_absolute_tolerance),
+            self._matrix,
+            self._matrix_step,
+            self.work,
+        )
+        if not converged:
+            return False
+        self._state = StepState(packed[0], packed[1], packed[2], packed[3])
+        self._reactions = (hinges, pins)
+        self._current = None
+        positions, _, velocities = self._current_kinematics()
+        self.last_evaluations.update(elements, positions, velocities)
+        return True
+
+    def _current_kinematics(self, full: bool = False) -> tuple:
+        """Positions, velocities (and with ``full`` the rotations and angular velocities)
+        of the current state, computed once per accepted state."""
+        if self._current is None:
+            positions, rotations, _, velocities, angular_velocities, _ = self._kinematics(
+                self._state.q, self._state.rates
+            )
+            self._current = (positions, rotations, velocities, angular_velocities)
+        positions, rotations, velocities, angular_velocities = self._current
+        if full:
+            return positions, rotations, velocities, angular_velocities
+        return positions, rotations, velocities
+
+    # ---- the adapter interface --------------------------------------------------
+    def set_depth_cylinder_commands(self, lengths: tuple[float, float]) -> None:
+        """Commanded depth-cylinder lengths (port, starboard) from the next step on [m]."""
+        self.depth_cylinder_commands = tuple(float(v) for v in lengths)
+
+    def set_steering_cylinder_commands(self, lengths: tuple[float, float]) -> None:
+        """Commanded steering-cylinder lengths (port, starboard) from the next step on [m]."""
+        self.steering_cylinder_commands = tuple(float(v) for v in lengths)
+
+    def current_time(self) -> float:
+        """Time of the state currently held by the engine [s]."""
+        return self.time
+
+    def state(self, time: float) -> EngineState:
+        """The current state of every body (world frame) and the joint reactions."""
+        positions, rotations, velocities, angular_velocities = self._current_kinematics(True)
+        poses = [Pose(positions[b], rotations[b]) for b in range(6)]
+        motions = [BodyMotion(velocities[b], angular_velocities[b]) for b in range(6)]
+        configuration = Configuration(
+            poses[0], poses[1], (poses[2], poses[3]), (poses[4], poses[5])
+        )
+        hinges, pins = self._reactions
+        return EngineState(time, configuration, motions, hinges.copy(), pins.copy())
+
+    def run(self, on_step: Callable[[EngineState], bool] | None) -> str | None:
+        """Integrate to the end time, calling ``on_step`` before every step.
+
+        Same contract as :meth:`ploughsim.engine.exudyn_adapter.ExudynPlough.run`.
+        """
+        step = self.settings.time_step
+        steps = int(round(self.settings.duration / step))
+        for index in range(steps):
+            time = index * step
+            if on_step is not None and not on_step(self.state(time)):
+                return None
+            if not self._advance(time, step):
+                return (
+                    f"engine stopped: Newton did not converge at t = {time:.4f} s even on "
+                    f"sub-steps of {step / 2**MAXIMUM_HALVINGS:.2e} s"
+                )
+            self.time = (index + 1) * step
+        return None
