@@ -127,22 +127,39 @@ def _station_variables(problem: RouteProblem) -> dict:
     }
 
 
-def route_dataset(problem: RouteProblem, results: dict[str, dict], nodes: int, seconds: float):
-    """route.nc: dims ``kp``, ``case`` (low, best, high) and, with Monte Carlo,
-    ``realisation`` and ``percentile``; station inputs, every channel per case, the
+def route_dataset(
+    problem: RouteProblem,
+    results: dict[str, dict],
+    nodes: int,
+    seconds: float,
+    mode: str = "quasi-static",
+):
+    """route.nc: dims ``kp``, ``case`` (low, best, high; the dynamic mode: best) and,
+    with Monte Carlo, ``realisation`` and ``percentile``; station inputs, every channel
+    per case (the dynamic mode: station means, and ``<name>_peak`` the peaks), the
     realisations' channels, their P10/P50/P90 and the probability of meeting the target."""
     variables = _station_variables(problem)
-    for name, (units, long_name) in UNITS.items():
+    cases = [case for case in CASES if case in results]
+    peaks = [name for name in results["best"] if name.endswith("_peak")]
+    described = {
+        **UNITS,
+        **{
+            name: (UNITS[name.removesuffix("_peak")][0], UNITS[name.removesuffix("_peak")][1])
+            for name in peaks
+        },
+    }
+    for name, (units, long_name) in described.items():
+        peak = name.endswith("_peak")
         variables[name] = (
             ("case", "kp"),
-            np.array([results[case][name] for case in CASES], dtype=float),
-            {"units": units, "long_name": long_name},
+            np.array([results[case][name] for case in cases], dtype=float),
+            {"units": units, "long_name": f"{long_name}, peak" if peak else long_name},
         )
     flags = [name for name in results["best"] if name.startswith("flag_")]
     for name in flags:
         variables[name] = (
             ("case", "kp"),
-            np.array([results[case][name] for case in CASES], dtype=np.int8),
+            np.array([results[case][name] for case in cases], dtype=np.int8),
             {"long_name": name.removeprefix("flag_").replace("_", " ")},
         )
     realisations = sorted(
@@ -150,7 +167,7 @@ def route_dataset(problem: RouteProblem, results: dict[str, dict], nodes: int, s
         key=lambda name: int(name.split("_")[1]),
     )
     coordinates = {"kp": ("kp", problem.kp, {"units": "m", "long_name": "kilometre point"})}
-    coordinates["case"] = ("case", list(CASES))
+    coordinates["case"] = ("case", cases)
     if realisations:
         coordinates["realisation"] = ("realisation", np.arange(len(realisations)))
         coordinates["percentile"] = ("percentile", np.array(PERCENTILES), {"units": "%"})
@@ -179,7 +196,7 @@ def route_dataset(problem: RouteProblem, results: dict[str, dict], nodes: int, s
     attributes = {
         "title": f"ploughsim route assessment: {deck.title}",
         "ploughsim_version": __version__,
-        "mode": "quasi-static",
+        "mode": mode,
         "deck_sha256": problem.scenario.sha256,
         "deck": problem.scenario.canonical_json,
         "unit_names": list(problem.ground.names),
@@ -228,3 +245,33 @@ def assess_route(
         for name, lnm in cases.items()
     }
     return route_dataset(problem, results, len(values), seconds)
+
+
+def assess_route_dynamic(
+    scenario, progress: bool = False, stop=None, problem: RouteProblem | None = None
+) -> xr.Dataset:
+    """Dynamic assessment of the deck's route: the best estimate towed in the time domain
+    section by section (:mod:`ploughsim.route_assessment.dynamic`); see
+    :func:`route_dataset`. Attributes add ``sections``, the terminations of their runs
+    (``"not run"`` after a stop) and ``run_seconds``.
+
+    Raises
+    ------
+    DeckError
+        Naming the key, for route inputs that cannot be used.
+    """
+    from ploughsim.route_assessment.dynamic import dynamic_case, tow_route
+
+    problem = problem or prepare_route(scenario)
+    channels, sections, terminations, seconds = tow_route(problem, progress, stop)
+    dataset = route_dataset(
+        problem, {"best": dynamic_case(problem, channels)}, 0, 0.0, mode="dynamic"
+    )
+    dataset.attrs.update(
+        sections=len(sections),
+        section_start_kps=[float(problem.kp[section.first]) for section in sections],
+        section_terminations=terminations,
+        run_seconds=seconds,
+        termination="interrupted" if "interrupted" in terminations else "completed",
+    )
+    return dataset

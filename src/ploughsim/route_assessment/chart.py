@@ -84,14 +84,26 @@ def alignment_chart(dataset: xr.Dataset, path: Path, cpts=()) -> None:
     axes[0].legend(loc="upper right", fontsize=7)
     _unit_panel(axes[1], dataset, kp, cpts)
     force = axes[2]
-    _band(
-        force,
-        km,
-        dataset["tow_force"].sel(case="low").values / 1e3,
-        dataset["tow_force"].sel(case="high").values / 1e3,
-        "tab:blue",
-        "low-high",
-    )
+    cases = set(dataset["case"].values.tolist())
+    dynamic = dataset.attrs.get("mode") == "dynamic"
+    if {"low", "high"} <= cases:
+        _band(
+            force,
+            km,
+            dataset["tow_force"].sel(case="low").values / 1e3,
+            dataset["tow_force"].sel(case="high").values / 1e3,
+            "tab:blue",
+            "low-high",
+        )
+    if "tow_force_peak" in best:  # the dynamic mode: station mean to peak over time
+        _band(
+            force,
+            km,
+            best["tow_force"].values / 1e3,
+            best["tow_force_peak"].values / 1e3,
+            "tab:purple",
+            "mean-peak (dynamic)",
+        )
     if "tow_force_percentiles" in dataset:
         band = dataset["tow_force_percentiles"]
         _band(
@@ -102,7 +114,8 @@ def alignment_chart(dataset: xr.Dataset, path: Path, cpts=()) -> None:
             "tab:red",
             "P10-P90",
         )
-    force.plot(km, best["tow_force"].values / 1e3, color="tab:blue", label="best")
+    line_label = "best, dynamic (station mean)" if dynamic else "best"
+    force.plot(km, best["tow_force"].values / 1e3, color="tab:blue", label=line_label)
     for name, style in (("bollard_pull", "-"), ("render_tension", "--"), ("rated_tow_force", ":")):
         value = float(dataset.attrs[name])
         if np.isfinite(value):
@@ -112,18 +125,19 @@ def alignment_chart(dataset: xr.Dataset, path: Path, cpts=()) -> None:
     force.set_ylabel("tow force [kN]")
     force.legend(loc="upper right", fontsize=7, ncol=3)
     depth = axes[3]
-    _band(
-        depth,
-        km,
-        dataset["depth_of_lowering"].sel(case="low").values,
-        dataset["depth_of_lowering"].sel(case="high").values,
-        "tab:green",
-        "low-high",
-    )
+    if {"low", "high"} <= cases:
+        _band(
+            depth,
+            km,
+            dataset["depth_of_lowering"].sel(case="low").values,
+            dataset["depth_of_lowering"].sel(case="high").values,
+            "tab:green",
+            "low-high",
+        )
     if "depth_of_lowering_percentiles" in dataset:
         p90 = dataset["depth_of_lowering_percentiles"].sel(percentile=10.0).values
         depth.plot(km, p90, color="tab:red", linewidth=0.9, label="P90 (exceeded in 90 %)")
-    depth.plot(km, best["depth_of_lowering"].values, color="tab:green", label="best")
+    depth.plot(km, best["depth_of_lowering"].values, color="tab:green", label=line_label)
     depth.plot(km, dataset["target_depth_of_lowering"].values, color="k", label="target")
     depth.axhline(
         dataset.attrs["maximum_share_depth"], color="k", linestyle=":", label="plough maximum depth"

@@ -1,7 +1,9 @@
-"""``ploughsim route DECK [--out DIR] [--realisations N] [--workers N] [--scheduler ADDRESS]``.
+"""``ploughsim route DECK [--out DIR] [--mode quasi-static|dynamic] [--realisations N]
+[--workers N] [--scheduler ADDRESS]``.
 
 Exit codes: 0 written; 2 the deck or the route inputs were refused (the message names the
-key; nothing written) or the results folder is unusable; 1 any other failure.
+key; nothing written) or the results folder is unusable; 130 / 143 a dynamic run stopped
+by Ctrl-C / SIGTERM (what was towed is written, the rest NaN); 1 any other failure.
 """
 
 from __future__ import annotations
@@ -22,9 +24,10 @@ def add_route_command(subparsers) -> argparse.ArgumentParser:
     route.add_argument("--out", help="results folder (default: <output.directory>/route)")
     route.add_argument(
         "--mode",
-        choices=("quasi-static",),
+        choices=("quasi-static", "dynamic"),
         default="quasi-static",
-        help="quasi-static: a steady solve per station (dynamic: not yet, see the docs)",
+        help="quasi-static: a steady solve per station, low/best/high and Monte Carlo; "
+        "dynamic: the best estimate towed in the time domain, section by section",
     )
     route.add_argument(
         "--realisations", type=int, default=0, help="Monte Carlo realisations (default 0)"
@@ -56,6 +59,13 @@ def run_route_command(arguments) -> int:
         return _refuse(f"--realisations: must be 0 to 100000, got {arguments.realisations}")
     if arguments.workers is not None and not 1 <= arguments.workers <= 256:
         return _refuse(f"--workers: must be 1 to 256, got {arguments.workers}")
+    if arguments.mode == "dynamic" and (
+        arguments.realisations or arguments.workers is not None or arguments.scheduler
+    ):
+        return _refuse(
+            "--mode: dynamic tows the best estimate only; omit --realisations, --workers "
+            "and --scheduler (they belong to --mode quasi-static)"
+        )
     if arguments.workers is not None and arguments.scheduler is not None:
         return _refuse("--workers: sets a local cluster's size; omit it with --scheduler")
     try:
@@ -68,16 +78,32 @@ def run_route_command(arguments) -> int:
         prepare_output_folder(out)
     except OutputFolderError as error:
         return _refuse(f"cannot write results: {error}")
-    dataset = assess_route(
-        scenario,
-        arguments.realisations,
-        workers=arguments.workers,
-        scheduler=arguments.scheduler,
-        store=out / "nodes",
-        progress=not arguments.quiet,
-        problem=problem,
-    )
+    stop = None
+    if arguments.mode == "dynamic":
+        from ploughsim.interruption import stop_on_signals
+        from ploughsim.route_assessment.assessment import assess_route_dynamic
+
+        with stop_on_signals() as stop:
+            dataset = assess_route_dynamic(
+                scenario, progress=not arguments.quiet, stop=stop, problem=problem
+            )
+    else:
+        dataset = assess_route(
+            scenario,
+            arguments.realisations,
+            workers=arguments.workers,
+            scheduler=arguments.scheduler,
+            store=out / "nodes",
+            progress=not arguments.quiet,
+            problem=problem,
+        )
     result = write_assessment(dataset, problem, out)
     print(summary_text(result))
     print(f"written to {out}: route.nc, register.csv, summary.json, alignment.png, plan.png")
+    if stop is not None and stop.requested:
+        print(
+            "stopped: the sections not towed are NaN (route.nc attribute section_terminations)",
+            file=sys.stderr,
+        )
+        return stop.exit_code
     return 0

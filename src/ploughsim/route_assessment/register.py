@@ -81,12 +81,18 @@ def _register_rows(dataset: xr.Dataset) -> list[dict]:
         )
     )
     monte_carlo = "depth_of_lowering_percentiles" in dataset
+    cases = set(dataset["case"].values.tolist())
+    # the dynamic mode's peaks over time; the quasi-static station values otherwise
+    peak_force = best["tow_force_peak"] if "tow_force_peak" in best else best["tow_force"]
+    peak_use = best["utilisation_peak"] if "utilisation_peak" in best else best["utilisation"]
     rows = []
     for first, last in _ranges(keys):
         part = slice(first, last + 1)
         end = kp[min(last + 1, kp.size - 1)] if last + 1 < kp.size else kp[-1]
         dol = {
             case: dataset["depth_of_lowering"].sel(case=case).values[part]
+            if case in cases
+            else np.full(last + 1 - first, np.nan)
             for case in ("low", "best", "high")
         }
         row = {
@@ -101,9 +107,9 @@ def _register_rows(dataset: xr.Dataset) -> list[dict]:
             "dol_p50": np.nan,
             "dol_p90": np.nan,
             "probability_meeting_target": np.nan,
-            "peak_tow_force": float(np.nanmax(best["tow_force"].values[part])) / 1e3,
+            "peak_tow_force": float(np.nanmax(peak_force.values[part])) / 1e3,
             "mean_tow_force": float(np.nanmean(best["tow_force"].values[part])) / 1e3,
-            "peak_utilisation": float(np.nanmax(best["utilisation"].values[part])),
+            "peak_utilisation": float(np.nanmax(peak_use.values[part])),
             "mean_speed": float(np.nanmean(best["speed"].values[part])) * 3600.0,
             "minimum_speed": float(np.nanmin(best["speed"].values[part])) * 3600.0,
             "duration": float(np.nansum(best["duration"].values[part])) / 3600.0,
@@ -150,7 +156,8 @@ def summary(dataset: xr.Dataset, rows: list[dict]) -> dict:
         "duration_h": {},
         "share_meeting_target": {},
     }
-    for case in ("low", "best", "high"):
+    result["mode"] = str(dataset.attrs.get("mode", "quasi-static"))
+    for case in dataset["case"].values.tolist():
         chosen = dataset.sel(case=case)
         result["duration_h"][case] = float(np.nansum(chosen["duration"].values)) / 3600.0
         meets = chosen["meets_target"].values > 0.5
@@ -185,9 +192,13 @@ def summary(dataset: xr.Dataset, rows: list[dict]) -> dict:
 def summary_text(result: dict) -> str:
     """The summary as console lines."""
     lines = [
-        result["title"],
+        f"{result['title']} ({result['mode']})",
         f"route length {result['route_length_m'] / 1e3:.3f} km, {result['stations']} stations, "
-        f"{result['solved_nodes']} steady solves",
+        + (
+            "towed in the time domain section by section"
+            if result["mode"] == "dynamic"
+            else f"{result['solved_nodes']} steady solves"
+        ),
         "duration: "
         + ", ".join(f"{case} {hours:.1f} h" for case, hours in result["duration_h"].items()),
         "share of the route meeting the target DoL: "
