@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
-from route_decks import target_table, unit_table, write_deck
+from route_decks import target_table, unit_table, write_deck, write_route
 
 from ploughsim.cli import main
 from ploughsim.deck.loader import load_scenario
@@ -76,6 +76,27 @@ def test_unit_change_shows_at_its_kp_in_dynamic_mode(tmp_path):
     np.testing.assert_allclose(force[kp < 40], steady_state(soft).tow_force, rtol=0.01)
     np.testing.assert_allclose(force[kp >= 40], steady_state(firm).tow_force, rtol=0.01)
     assert force[kp >= 40][0] > force[kp < 40][-1] * 1.02
+
+
+def test_profile_bed_unrolls_the_seabed_along_the_route(tmp_path):
+    # a route heading north across a bed rising 1 deg to the north (the deck's y): the
+    # sampled profile must be a 1 deg slope along the run, as the plane of the route's
+    # sampled slope along is (a route unrolled the wrong way is 1 deg down: some 7 % in
+    # tow force from the weight's component alone, W sin 1 deg / F)
+    write_route(tmp_path, [(0.0, 500000.0, 5800000.0), (40.0, 500000.0, 5800040.0)])
+    route = f'station_spacing = "10 m"\n{unit_table("soft", 0, 40)}{target_table(0, 40, 1.5)}'
+    deck = write_deck(tmp_path, route, seabed='transverse_slope = "1 deg"', length=40.0)
+    scenario = load_scenario(deck).with_changes(FAST)
+    plane = assess_route_dynamic(scenario).sel(case="best")
+    profile = assess_route_dynamic(scenario.with_changes({"route.dynamic_bed": "profile"}))
+    profile = profile.sel(case="best")
+    # measured: tow force 1.2e-4, share depth 5e-4, speed 5e-6 apart (a gridded bed on
+    # the Python load path against the compiled plane); tolerance 1e-3 and 2e-3
+    np.testing.assert_allclose(profile["tow_force"].values, plane["tow_force"].values, rtol=1e-3)
+    np.testing.assert_allclose(
+        profile["share_depth"].values, plane["share_depth"].values, rtol=2e-3
+    )
+    np.testing.assert_allclose(profile["speed"].values, plane["speed"].values, rtol=1e-3)
 
 
 def test_sections_split_at_unit_and_target_changes_and_tile_the_route():

@@ -18,6 +18,7 @@ ground along it, for the along-KP assessment of :mod:`ploughsim.route_assessment
     minimum_useful_speed = "50 m/h" # below it the plough ploughs shallower instead
     dol_reference = "mean_seabed"   # or "bedform_troughs": DoL below the lowest bed nearby
     reference_window = "200 m"      # KP window of the mean or trough level
+    dynamic_bed = "plane"           # or "profile": the --mode dynamic run's bed per section
     slope_resolution = "1 deg"      # spacing of the solved slope table
     depth_resolution = "0.25 m"     # spacing of the solved depth table
     strength_resolution = 0.1       # spacing of the solved strength table, in ln(multiplier)
@@ -209,6 +210,11 @@ class RouteAssessmentKeys(Section):
     dol_reference: Literal["mean_seabed", "bedform_troughs"] = Field(
         default="mean_seabed",
         description="depth of lowering below the mean seabed or below the bedform troughs",
+    )
+    dynamic_bed: Literal["plane", "profile"] = Field(
+        default="plane",
+        description="bed of a dynamic-mode section: 'plane' of its mean slope along, or "
+        "'profile', the deck's seabed sampled along the route (sandwaves, slopes; slower)",
     )
     reference_window: quantity("length", gt=0.0, le=1.0e4) = Field(  # type: ignore[valid-type]
         default=200.0, description="KP window of the reference level [m]"

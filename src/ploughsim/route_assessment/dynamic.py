@@ -9,7 +9,10 @@ node's is (:func:`ploughsim.route_assessment.node_solver.node_soil`,
 - the unit's soil, its varied parameter at the best estimate times the section's mean
   CPT multiplier :math:`\bar m` (the arithmetic mean over the section's stations);
 - the bed a plane of the section's mean slope along
-  :math:`\tan\bar\alpha = \overline{\tan\alpha}` (level across);
+  :math:`\tan\bar\alpha = \overline{\tan\alpha}` (level across); with
+  ``route.dynamic_bed = "profile"`` the deck's seabed sampled along the section instead
+  (:mod:`ploughsim.route_assessment.section_bed`: sandwave crests, slopes along and
+  across enter the run);
 - the depth target the mean required share depth of the stations,
   :math:`D = \overline{\mathrm{DoL}_t + (h - h_r)}` within the plough's range;
 - the vessel at the set speed with the deck's bollard pull: where the pull cannot hold
@@ -32,9 +35,10 @@ the mean and the peak of each channel, and the time the tip spent on it. Station
 tip did not reach (a run that slowed more than the margin, diverged or was stopped) are
 NaN and flagged ``not_run``.
 
-Assumptions: within a section the bed is the plane of its mean slope (sandwave crests
-and slopes along are not in the run; their DoL reference offset :math:`h - h_r` is), the
-soil uniform at its mean multiplier, the route straight (no steering through bends).
+Assumptions: within a section the bed is the plane of its mean slope (``plane``:
+sandwave crests and slopes along are not in the run; their DoL reference offset
+:math:`h - h_r` is) or the sampled profile (``profile``); the soil uniform at its mean
+multiplier; the route straight (no steering through bends).
 """
 
 from __future__ import annotations
@@ -57,6 +61,7 @@ from ploughsim.route_assessment.node_solver import node_soil
 from ploughsim.route_assessment.problem import RouteProblem, slope_flags
 from ploughsim.route_assessment.quasi_static import BLENDED, DOL_TOLERANCE, GOVERNING
 from ploughsim.route_assessment.quasi_static import FLAGS as QUASI_STATIC_FLAGS
+from ploughsim.route_assessment.section_bed import profile_bed_changes
 from ploughsim.route_assessment.sections import RouteSection, route_sections
 from ploughsim.route_assessment.station_reduction import StationReduction
 from ploughsim.route_assessment.station_solve import node_scenario
@@ -182,6 +187,8 @@ def run_section(problem: RouteProblem, section: RouteSection, folder: Path, prog
     """Tow one section in the time domain; returns (reduction, termination, the
     section's strength multiplier)."""
     scenario, multiplier = section_scenario(problem, section)
+    if problem.scenario.deck.route.dynamic_bed == "profile":
+        scenario = scenario.with_changes(profile_bed_changes(problem, section, folder))
     scenario = _run_scenario(scenario, section.length)
     path = folder / f"section_{section.first}.nc"
     results = simulate(scenario, progress=progress, stream_to=path, stop=stop)

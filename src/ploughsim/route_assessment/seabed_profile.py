@@ -73,6 +73,15 @@ def _check_on_bathymetry(terrain, x: np.ndarray, y: np.ndarray, kp: np.ndarray) 
             )
 
 
+def deck_coordinates(deck, route: RouteLine, easting, northing):
+    """The deck's x, y [m] of survey points: less ``route.origin`` (default the route's
+    first point)."""
+    origin = deck.route.origin
+    if origin is None:
+        origin = (route.easting[0], route.northing[0])
+    return np.asarray(easting) - origin[0], np.asarray(northing) - origin[1]
+
+
 def sample_seabed(deck, folder: Path, route: RouteLine, kp: np.ndarray) -> SeabedProfile:
     """The deck's seabed at the station KPs ``kp`` [m] of ``route``.
 
@@ -83,9 +92,8 @@ def sample_seabed(deck, folder: Path, route: RouteLine, kp: np.ndarray) -> Seabe
         seabed key when the terrain cannot be built.
     """
     keys = deck.route
-    origin = keys.origin if keys.origin is not None else (route.easting[0], route.northing[0])
     easting, northing = route.position(kp)
-    x, y = easting - origin[0], northing - origin[1]
+    x, y = deck_coordinates(deck, route, easting, northing)
     terrain = build_seabed(deck.seabed, folder).terrain
     _check_on_bathymetry(terrain, x, y, kp)
     height, gradient_x, gradient_y = terrain.evaluate(x, y)
