@@ -99,6 +99,22 @@ def test_profile_bed_unrolls_the_seabed_along_the_route(tmp_path):
     np.testing.assert_allclose(profile["speed"].values, plane["speed"].values, rtol=1e-3)
 
 
+def test_a_stop_request_ends_the_tow_cleanly_and_marks_what_was_not_towed(tmp_path):
+    import signal
+
+    from ploughsim.interruption import StopRequest
+
+    units = unit_table("soft", 0, 20) + unit_table("firm", 20, 40, FIRM)
+    scenario = load_scenario(_deck(tmp_path, units, 40.0)).with_changes(FAST)
+    stop = StopRequest()
+    stop.request(signal.SIGINT)  # as Ctrl-C before the first step
+    data = assess_route_dynamic(scenario, stop=stop)
+    assert data.attrs["section_terminations"] == ["interrupted", "not run"]
+    assert data.attrs["termination"] == "interrupted"
+    best = data.sel(case="best")
+    assert best["flag_not_run"].values.all() and np.isnan(best["tow_force"].values).all()
+
+
 def test_sections_split_at_unit_and_target_changes_and_tile_the_route():
     kp = np.arange(0.0, 101.0, 10.0)
     unit = np.array([0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1])

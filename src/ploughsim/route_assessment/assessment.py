@@ -268,6 +268,8 @@ def assess_route_dynamic(
         problem, {"best": dynamic_case(problem, channels)}, 0, 0.0, mode="dynamic"
     )
     dataset.attrs.update(
+        # a station no recorded row fell on was not towed (its section stopped early)
+        governing_limits=["not_run" if name == "no_steady_state" else name for name in GOVERNING],
         sections=len(sections),
         section_start_kps=[float(problem.kp[section.first]) for section in sections],
         section_terminations=terminations,
