@@ -2,7 +2,8 @@
 
 Top to bottom: seabed and DoL reference; ground units with the varied parameter and
 the CPTs' cone resistance; tow force (best, low-high band, P10-P90 band with Monte
-Carlo) against bollard pull, render tension and rating; achieved DoL against the target
+Carlo; in the dynamic mode the station means as the best line and a mean-to-peak band)
+against bollard pull, render tension and rating; achieved DoL against the target
 and the plough's maximum depth; speed and cumulative time; flag bands. The plan view
 colours the route by the best estimate's margin to the target DoL.
 """
@@ -22,6 +23,7 @@ FLAG_COLOURS = {
     "slope": "tab:purple",
     "tipping": "tab:brown",
     "no_steady_state": "tab:pink",
+    "not_run": "tab:pink",
 }
 
 
