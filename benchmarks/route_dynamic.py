@@ -3,15 +3,17 @@
 Usage::
 
     .venv/bin/python benchmarks/route_dynamic.py [--length "300 m"] [--speed "300 m/h"]
+        [--bollard-pull "75 tf"]
 
 The deck is the quasi-static benchmark's (``benchmarks/route_assessment.py``: the 180 t
-pipeline plough, elastic towline, 10 ms step, bollard pull 75 tf) on a straight route of
-``--length`` in its three units, a third each (dense sand, soft clay, firm clay: the
-firm clay bollard limited), one target of 1.5 m: three sections, each towed in the time
-domain at the set speed on the compiled engine. Printed: simulated time, wall time, real-
-time factor, wall time per km and its extrapolation to 10 km (wall time grows with the
-simulated time, so with the length over the speed; the three sections' starts are in
-the measured figure). Measured in one run, on whatever else the machine is doing.
+pipeline plough, elastic towline, 10 ms step) on a straight route of ``--length`` in its
+three units, a third each (dense sand, soft clay, firm clay; at the default bollard pull
+of 75 tf the sand and the firm clay are bollard limited, at 200 tf none), one target of
+1.5 m: three sections, each towed in the time domain on the compiled engine. Printed:
+simulated time, wall time, real-time factor, wall time per km and its extrapolation to
+10 km (wall time grows with the simulated time, so with the length over the speed; the
+three sections' starts are in the measured figure). Measured in one run, on whatever
+else the machine is doing.
 """
 
 from __future__ import annotations
@@ -54,13 +56,14 @@ depth_of_lowering = "1.5 m"
 """
 
 
-def write_deck(folder: Path, length: float, speed: str) -> Path:
+def write_deck(folder: Path, length: float, speed: str, bollard_pull: str) -> Path:
     """The benchmark deck on a straight route of ``length`` [m] at the set ``speed``."""
     (folder / "route.csv").write_text(
         f"kp,easting,northing\n0,600000,6000000\n{length},{600000 + length},6000000\n"
     )
     deck = DECK[: DECK.index("[[route.units]]")]
     deck = deck.replace('speed = "300 m/h"', f'speed = "{speed}"')
+    deck = deck.replace('bollard_pull = "75 tf"', f'bollard_pull = "{bollard_pull}"')
     # the quasi-static deck's 10 m fall at KP 7 km lies beyond the short route
     units = UNITS.format(first=length / 3, second=2 * length / 3, length=length)
     (folder / "deck.toml").write_text(deck + units)
@@ -71,20 +74,26 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--length", default="300 m", help="route length, e.g. '300 m'")
     parser.add_argument("--speed", default="300 m/h", help="set speed, e.g. '300 m/h'")
+    parser.add_argument(
+        "--bollard-pull", default="75 tf", help='e.g. "200 tf": no unit is then limited'
+    )
     arguments = parser.parse_args()
     from ploughsim.deck.loader import load_scenario
     from ploughsim.route_assessment.assessment import assess_route_dynamic
 
     length = to_si(arguments.length, "length")
     with tempfile.TemporaryDirectory() as folder:
-        scenario = load_scenario(write_deck(Path(folder), length, arguments.speed))
+        scenario = load_scenario(
+            write_deck(Path(folder), length, arguments.speed, arguments.bollard_pull)
+        )
         start = time.perf_counter()
         data = assess_route_dynamic(scenario, progress=True)
         wall = time.perf_counter() - start
     simulated = float(data["duration"].sum())
     per_km = wall / (length / 1e3)
     print(
-        f"dynamic, {length:.0f} m at {arguments.speed}: {data.attrs['sections']} sections "
+        f"dynamic, {length:.0f} m at {arguments.speed}, bollard pull {arguments.bollard_pull}: "
+        f"{data.attrs['sections']} sections "
         f"({', '.join(data.attrs['section_terminations'])}), {simulated:.0f} s towed, "
         f"{wall:.1f} s wall ({simulated / wall:.1f}x real time)"
     )
