@@ -55,6 +55,7 @@ from ploughsim.cosimulation.bollard_limited_start import (
     SLOWEST_START_FRACTION,
     bollard_limited_start,
 )
+from ploughsim.deck.errors import DeckError
 from ploughsim.engine.reduced.plough_loads import compiled_case
 from ploughsim.model.towing_limits import horizontal_pull
 from ploughsim.route_assessment.node_solver import node_soil
@@ -66,7 +67,7 @@ from ploughsim.route_assessment.sections import RouteSection, route_sections
 from ploughsim.route_assessment.station_reduction import StationReduction
 from ploughsim.route_assessment.station_solve import node_scenario
 from ploughsim.simulation import INTERRUPTED, simulate
-from ploughsim.steady import steady_state
+from ploughsim.steady import SteadyStateError, steady_state
 
 #: Run time beyond the section's length at its start speed [-]: the vessel's bollard-pull
 #: law lets the speed settle a little off the steady start; rows past the section's end
@@ -233,7 +234,8 @@ def tow_route(problem: RouteProblem, progress: bool = False, stop=None):
     seconds).
 
     Stops after the running section once ``stop`` is requested (Ctrl-C): the sections
-    not towed stay NaN and their termination is ``"not run"``.
+    not towed stay NaN and their termination is ``"not run"``; a section with no steady
+    state to start from is not towed either (``"not run: <reason>"``).
     """
     sections = route_sections(problem.kp, problem.ground.unit, problem.target)
     channels = _empty(problem.station_count)
@@ -242,9 +244,15 @@ def tow_route(problem: RouteProblem, progress: bool = False, stop=None):
     bar = tqdm(sections, unit="section", desc="route sections", disable=not progress)
     with tempfile.TemporaryDirectory(prefix="ploughsim-route-") as folder:
         for index, section in enumerate(bar):
-            reduction, terminations[index], multiplier = run_section(
-                problem, section, Path(folder), progress, stop
-            )
+            try:
+                reduction, terminations[index], multiplier = run_section(
+                    problem, section, Path(folder), progress, stop
+                )
+            except (SteadyStateError, DeckError) as error:
+                # no steady state to start from (or a section value the deck refuses):
+                # the section is not towed, its stations stay NaN and flagged not_run
+                terminations[index] = f"not run: {error}"
+                continue
             _store(channels, section, reduction, multiplier)
             if terminations[index] == INTERRUPTED or (stop is not None and stop.requested):
                 break
