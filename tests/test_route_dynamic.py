@@ -115,6 +115,24 @@ def test_a_stop_request_ends_the_tow_cleanly_and_marks_what_was_not_towed(tmp_pa
     assert best["flag_not_run"].values.all() and np.isnan(best["tow_force"].values).all()
 
 
+def test_depth_servo_follows_the_stations_required_depths():
+    from types import SimpleNamespace
+
+    from ploughsim.route_assessment.dynamic import depth_changes
+
+    kp = np.arange(0.0, 31.0, 10.0)
+    (section,) = route_sections(kp, np.zeros(4, int), np.full(4, 1.5))
+    level = SimpleNamespace(required_depth=lambda: np.full(4, 1.5))
+    assert depth_changes(level, section) == {"control.target_depth": 1.5}
+    waves = SimpleNamespace(required_depth=lambda: np.array([1.5, 1.7, 1.9, 1.6]))
+    # from each station's first edge (half way from its neighbour) its own depth
+    assert depth_changes(waves, section) == {
+        "control.target_depth": 1.5,
+        "control.depth.mode": "closed_loop",
+        "control.depth.target_schedule": [[5.0, 1.7], [15.0, 1.9], [25.0, 1.6]],
+    }
+
+
 def test_sections_split_at_unit_and_target_changes_and_tile_the_route():
     kp = np.arange(0.0, 101.0, 10.0)
     unit = np.array([0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1])

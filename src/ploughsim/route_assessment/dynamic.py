@@ -13,8 +13,10 @@ node's is (:func:`ploughsim.route_assessment.node_solver.node_soil`,
   ``route.dynamic_bed = "profile"`` the deck's seabed sampled along the section instead
   (:mod:`ploughsim.route_assessment.section_bed`: sandwave crests, slopes along and
   across enter the run);
-- the depth target the mean required share depth of the stations,
-  :math:`D = \overline{\mathrm{DoL}_t + (h - h_r)}` within the plough's range;
+- the depth target the stations' required share depth
+  :math:`D = \mathrm{DoL}_t + (h - h_r)` within the plough's range: one set point where
+  it is one depth along the section, else a closed-loop schedule station by station
+  (:func:`depth_changes`);
 - the vessel at the set speed with the deck's bollard pull: where the pull cannot hold
   the set speed the run starts at the speed it can
   (:func:`ploughsim.cosimulation.bollard_limited_start.bollard_limited_start`) and the
@@ -73,6 +75,9 @@ from ploughsim.steady import SteadyStateError, steady_state
 #: law lets the speed settle a little off the steady start; rows past the section's end
 #: are not used.
 DURATION_MARGIN = 0.05
+#: Spread of the stations' required share depths in a section below which the run holds
+#: one set point [m] (1 mm: below what a depth servo or a survey resolves).
+DEPTH_STEP = 1e-3
 #: Rows read from a run's file at a time: a few MB whatever the run's length.
 CHUNK_ROWS = 20_000
 #: Channels reduced per station (mean and peak): the quasi-static case's station channels.
@@ -100,9 +105,29 @@ def section_scenario(problem: RouteProblem, section: RouteSection):
         ground.soils[unit], ground.parameters[unit], ground.best[unit], np.log(multiplier)
     )
     slope = float(np.arctan(np.mean(np.tan(problem.seabed.slope_along[part]))))
-    depth = float(np.mean(problem.required_depth()[part]))
     scenario = node_scenario(problem.scenario, soil, slope, 0.0)
-    return scenario.with_changes({"control.target_depth": depth}), multiplier
+    return scenario.with_changes(depth_changes(problem, section)), multiplier
+
+
+def depth_changes(problem: RouteProblem, section: RouteSection) -> dict:
+    """The depth servo's target along the section: the stations' required share depths.
+
+    Where they are one depth (to :data:`DEPTH_STEP`) it is the steady set point, held as
+    the deck's depth control holds it. Where they differ (the DoL reference below a
+    sandwave field, a slope's bend), the closed-loop servo follows a schedule: from each
+    station's first edge its required depth (``control.depth.target_schedule``; the
+    servo's own rate limit and lag then decide how far it gets).
+    """
+    depths = problem.required_depth()[section.stations]
+    if float(np.ptp(depths)) <= DEPTH_STEP:
+        return {"control.target_depth": float(np.mean(depths))}
+    starts = section.edges[1:-1]  # where each station after the first begins
+    schedule = [[float(edge), float(depth)] for edge, depth in zip(starts, depths[1:], strict=True)]
+    return {
+        "control.target_depth": float(depths[0]),
+        "control.depth.mode": "closed_loop",
+        "control.depth.target_schedule": schedule,
+    }
 
 
 def _run_scenario(scenario, length: float):
