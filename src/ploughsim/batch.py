@@ -16,11 +16,20 @@ import multiprocessing
 import os
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 
 from tqdm.auto import tqdm
 
 from ploughsim.deck.loader import Scenario
 from ploughsim.results import Results
+
+#: Why a pool breaks: most often a script that calls simulate_many at import time.
+WORKER_LOST = (
+    "a simulate_many worker process ended abruptly. Worker processes start by importing "
+    "the main script: a script that calls simulate_many with workers > 1 must do so under "
+    '`if __name__ == "__main__":` (as for any Python process pool). Otherwise a worker '
+    "crashed, for example out of memory; workers=1 runs the cases in this process"
+)
 
 
 class BatchCaseError(RuntimeError):
@@ -47,7 +56,9 @@ def simulate_many(
         plough (the workers' start-up is shared).
     workers
         Worker processes; default the machine's cores (at most the number of cases).
-        ``1`` runs the cases one after the other in this process, with no worker.
+        ``1`` runs the cases one after the other in this process, with no worker. With
+        more, a script must call this under ``if __name__ == "__main__":``, since each
+        worker starts by importing the main script.
     progress
         Show a progress bar over the cases.
 
@@ -61,7 +72,8 @@ def simulate_many(
     ------
     BatchCaseError
         A case raised (a deck its build refused, no steady start): the first such case
-        by index, with its error; the other cases are still run to the end.
+        by index, with its error; the other cases are still run to the end. Or a worker
+        process ended abruptly (:data:`WORKER_LOST` says the usual cause).
     """
     cases = [(scenario.canonical_json, str(scenario.source or "")) for scenario in scenarios]
     count = max(1, min(workers or os.cpu_count() or 1, len(cases)))
@@ -83,6 +95,8 @@ def simulate_many(
                 for index, future in enumerate(futures):
                     try:
                         results[index] = future.result()
+                    except BrokenProcessPool as error:
+                        raise BatchCaseError(WORKER_LOST) from error
                     except Exception as error:  # noqa: BLE001 - reported below, by case
                         failures[index] = error
                     bar.update()
