@@ -43,3 +43,24 @@ def test_a_failing_case_is_named_and_the_others_run():
     bad = bad.with_changes({"control.target_depth": 0.40})  # check refuses it: no steady start
     with pytest.raises(BatchCaseError, match=r"case 1 .*1 of 2 cases failed"):
         ploughsim.simulate_many([good, bad], workers=1)
+
+
+def test_a_script_without_the_main_guard_is_told_what_to_do(tmp_path):
+    """Spawned workers import the main script again: without ``if __name__ ==
+    "__main__":`` each worker would start the batch anew. Python refuses that in the
+    worker; the parent then says why in one error, instead of a bare BrokenProcessPool."""
+    import subprocess
+    import sys
+
+    script = tmp_path / "unguarded.py"
+    script.write_text(
+        "import ploughsim\n"
+        f"base = ploughsim.load_scenario({str(EXAMPLE)!r}).with_changes("
+        "{'solver.duration': 0.2})\n"
+        "ploughsim.simulate_many([base, base], workers=2)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, timeout=300, check=False
+    )
+    assert done.returncode != 0
+    assert 'if __name__ == "__main__":' in done.stderr.splitlines()[-1]
