@@ -16,6 +16,7 @@ from tqdm.auto import tqdm
 
 from ploughsim.build.plough_model import record_interval
 from ploughsim.closed_loop import ClosedLoop
+from ploughsim.cosimulation.compiled_loop import compiled_loop_applies, run_compiled_loop
 from ploughsim.cosimulation.recorder import INTERRUPTED, Recorder
 from ploughsim.cosimulation.run_start import prepare_run_start
 from ploughsim.cosimulation.settings import CoSimulationSettings
@@ -104,7 +105,10 @@ def simulate(
     recorder = Recorder(step, stream, bar, stop)
     recorder.events.extend(start.events)
     try:
-        failure = engine.run(recorder)
+        if compiled_loop_applies(engine, step):  # Python only at the recorded instants
+            failure = run_compiled_loop(engine, recorder)
+        else:
+            failure = engine.run(recorder)
         if recorder.output_error is not None:
             raise recorder.output_error
         if failure is not None and recorder.termination != INTERRUPTED:

@@ -75,6 +75,17 @@ class EnergyAudit:
             self.works += 0.5 * step * (np.array(powers) + np.array(self._last_powers))
         self._last_powers, self._last_time = powers, time
 
+    @property
+    def last_powers(self) -> tuple[np.ndarray, float]:
+        """The powers of the last call (towline, -soil, -friction, damping) [W] and its time
+        [s]; the audit must have been integrated once."""
+        return np.array(self._last_powers, float), float(self._last_time)
+
+    def continue_from(self, powers: np.ndarray, time: float) -> None:
+        """Take up after steps integrated elsewhere (into :attr:`works`, in place) whose
+        last powers [W] were at ``time`` [s]."""
+        self._last_powers, self._last_time = tuple(float(p) for p in powers), float(time)
+
 
 def mechanical_energies(
     geometry, configuration: Configuration, motions: list[BodyMotion]

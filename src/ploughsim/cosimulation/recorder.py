@@ -113,6 +113,17 @@ class Recorder:
             return False
         return True
 
+    def count_compiled_steps(self, count: int) -> None:
+        """Count ``count`` steps whose co-simulation ran in compiled code
+        (:mod:`ploughsim.cosimulation.compiled_loop`): none of their rows is kept."""
+        before = self.steps
+        self.steps += count
+        self._unkept = None
+        if self.progress is not None:
+            crossed = self.steps // PROGRESS_STEPS - before // PROGRESS_STEPS
+            if crossed:
+                self.progress.update(PROGRESS_STEPS * crossed)
+
     def _store(self, row: PendingRow) -> None:
         """Hand the step's row to the stream if this step is kept; count it either way."""
         self._unkept = None if self._keep else row

@@ -94,6 +94,27 @@ class VesselTowPoint:
         """Speed along the track over the current step [m/s]."""
         return self._speed
 
+    @property
+    def straight_at_constant_speed(self) -> bool:
+        """Whether the tow point goes straight on along x at its set speed, level: no
+        route, bollard-pull limit, heave or motion series."""
+        return (
+            isinstance(self.track, _StraightTrack)
+            and self.drive is None
+            and self.heave is None
+            and self.series is None
+        )
+
+    @property
+    def station(self) -> tuple[float, float]:
+        """The station of the last :meth:`update` and its time [m, s]."""
+        return self._station, self._time
+
+    def move_to(self, station: float, time: float) -> None:
+        """Set the station reached at ``time`` [m, s], as :meth:`update` steps to it (for
+        a tow point :attr:`straight_at_constant_speed`, moved on in compiled code)."""
+        self._station, self._time = float(station), float(time)
+
     def vertical_motion_extent(self) -> float:
         """Largest rise or fall of the tow point about its track height [m]."""
         extent = 0.0

@@ -42,6 +42,11 @@ class CompiledEvaluations:
     def update(self, elements, positions, velocities) -> None:
         self._elements, self._positions, self._velocities = elements, positions, velocities
 
+    @property
+    def elements(self) -> np.ndarray | None:
+        """The kernel's outputs at the accepted state (4, 14), or None before a step."""
+        return self._elements
+
     def clear(self) -> None:
         self._elements = None
 

@@ -25,6 +25,9 @@ import numpy as np
 
 from ploughsim.engine.exudyn_adapter import EngineSettings, EngineState, LastEvaluations
 from ploughsim.engine.inputs import EngineInputs
+from ploughsim.engine.reduced.co_simulated_steps import (
+    co_simulated_steps as compiled_co_simulated_steps,
+)
 from ploughsim.engine.reduced.compiled_step import advance as compiled_advance
 from ploughsim.engine.reduced.equations import (
     ANCESTORS,
@@ -317,9 +320,65 @@ class ReducedPlough(EngineInputs):
             if on_step is not None and not on_step(self.state(time)):
                 return None
             if not self._advance(time, step):
-                return (
-                    f"engine stopped: Newton did not converge at t = {time:.4f} s even on "
-                    f"sub-steps of {step / 2**MAXIMUM_HALVINGS:.2e} s"
-                )
+                return non_convergence(time, step)
             self.time = (index + 1) * step
         return None
+
+    def co_simulated_steps(self, first_index: int, count: int, co_simulation: tuple) -> tuple:
+        """Up to ``count`` steps from the current state in one compiled call, each with the
+        co-simulation of :func:`~ploughsim.engine.reduced.co_simulated_steps.
+        co_simulated_steps` before it (``co_simulation``: its trench count, vessel,
+        works, last powers, their time and checks arrays, updated in place).
+
+        Returns (steps taken, how the call ended); the engine holds the state reached.
+        """
+        state = self._state
+        packed = np.array([state.q, state.rates, state.accelerations, state.algorithmic])
+        trench = self.trench
+        trench_count, vessel, works, last_powers, last_power_time, checks = co_simulation
+        taken, ending, packed, hinges, pins, elements = compiled_co_simulated_steps(
+            self._system,
+            (trench._x, trench._z, trench._y, trench._cross),
+            trench_count,
+            float(trench.slope),
+            np.array([*self.depth_cylinder_commands, *self.steering_cylinder_commands]),
+            np.array(
+                [
+                    self.model.towline.stiffness,
+                    self.model.towline.unstretched_length,
+                    self.model.towline.damping,
+                    self.model.towline.payout_rate,
+                ]
+            ),
+            packed,
+            self.last_evaluations.elements,
+            first_index,
+            self.settings.time_step,
+            count,
+            self._coefficients,
+            float(self.settings.newton_absolute_tolerance),
+            self._matrix,
+            self._matrix_step,
+            self.work,
+            vessel,
+            works,
+            last_powers,
+            last_power_time,
+            checks,
+        )
+        if taken > 0:  # the last accepted step's state, reactions and element loads
+            self._state = StepState(packed[0], packed[1], packed[2], packed[3])
+            self._reactions = (hinges, pins)
+            self._current = None
+            positions, _, velocities = self._current_kinematics()
+            self.last_evaluations.update(elements, positions, velocities)
+            self.time = (first_index + taken) * self.settings.time_step
+        return taken, ending
+
+
+def non_convergence(time: float, step: float) -> str:
+    """The engine's message for a step that did not converge even on its sub-steps."""
+    return (
+        f"engine stopped: Newton did not converge at t = {time:.4f} s even on "
+        f"sub-steps of {step / 2**MAXIMUM_HALVINGS:.2e} s"
+    )

@@ -1,0 +1,337 @@
+"""The steps between two recorded instants in one compiled call, co-simulation included.
+
+For the common run (compiled laws, fixed cylinder commands, a vessel on a straight track
+at constant speed, no winch, a straight elastic or rigid line) the co-simulation between
+two recorded rows does only four things per step, and :func:`co_simulated_steps` does
+them here, in the order and with the arithmetic of the Python path
+(:mod:`ploughsim.cosimulation.step`, :mod:`ploughsim.cosimulation.recorder`):
+
+1. the run checks of :mod:`ploughsim.cosimulation.divergence` on the state at
+   :math:`t_k` (a non-finite position, :math:`|\\theta|` or :math:`|\\phi|` beyond the
+   overturn angle, a tip speed above :math:`f V + 1` m/s) and the first ride-out (share
+   depth :math:`\\le 0`);
+2. the cut trench profile extended by the share tip at :math:`t_k`
+   (:meth:`ploughsim.model.trench.TrenchProfile.record`: a station only where the tip
+   is ahead of the last, with the bed's cross slope :math:`\\partial h/\\partial y` there);
+3. the energy audit's works by the trapezoidal rule
+   (:class:`ploughsim.cosimulation.energy_audit.EnergyAudit`):
+   :math:`W \\mathrel{+}= \\tfrac12 (t_k - t_{k-1}) (P_k + P_{k-1})` with
+   :math:`P = (P_{line}, -P_{soil}, -P_{friction}, P_{damping})`, where for a straight
+   elastic line :math:`P_{line} = \\mathbf F_{plough} \\cdot \\mathbf v_{vessel}` (the
+   vessel's work on the line) and the damping power sums the shoe, stop, heel, cylinder
+   (:math:`c\\,\\dot L^2`) and line (:math:`c\\,\\dot\\delta^2` when taut) dampers;
+4. the vessel tow point moved on its straight track: station
+   :math:`s \\mathrel{+}= V (t_k - t_{k-1})`, position :math:`(x_0 + s, y_0, z_0)`,
+   velocity :math:`(V, 0, 0)` (:class:`ploughsim.vessel.VesselTowPoint`);
+
+then the engine step (:func:`ploughsim.engine.reduced.compiled_step.advance`). Anything
+that needs more than that (a check that fires, a ride-out event, a trench buffer that is
+full, a step that does not converge) stops the call, and Python takes that state through
+its own path, so events, messages and the kept row are Python's.
+
+The limits of the checks are passed in (the co-simulation owns them); the engine cannot
+import them (:mod:`ploughsim.layers`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ploughsim.engine.reduced.compiled import compiled
+from ploughsim.engine.reduced.compiled_step import advance
+from ploughsim.engine.reduced.equations import rotate, tree_kinematics
+from ploughsim.engine.reduced.plough_loads import (
+    DEPTH_DAMPING,
+    DEPTH_STIFFNESS,
+    HAS_STOPS,
+    LINE_DAMPING,
+    LINE_LENGTH,
+    LINE_PAYOUT,
+    LINE_STIFFNESS,
+    SHARE_ROW,
+    STEERING_DAMPING,
+    STEERING_STIFFNESS,
+    STOP_DAMPING,
+    STOP_MAXIMUM,
+    STOP_MINIMUM,
+    STOP_STIFFNESS,
+)
+from ploughsim.laws.mechanism import two_pin_cylinder
+from ploughsim.laws.stops import pitch_stop_law
+from ploughsim.laws.terrain import terrain_point
+from ploughsim.laws.towline import elastic_tension_law
+
+#: How :func:`co_simulated_steps` ended: all steps taken; stopped before the state it
+#: returns (Python takes that state through its own path); or that state's co-simulation
+#: done but its step did not converge.
+DONE, PYTHON_STATE, STEP_FAILED = 0, 1, 2
+#: Indices of the ``vessel`` vector: station [m], time of the station [s], speed [m/s],
+#: the track's start x and y and its height [m].
+STATION, STATION_TIME, SPEED, START_X, START_Y, HEIGHT = range(6)
+#: Indices of the ``checks`` vector: overturn angle [rad], runaway speed factor [-], tow
+#: speed [m/s], and 1.0 once the ride-out was reported.
+OVERTURN, RUNAWAY_FACTOR, TOW_SPEED, RIDDEN_OUT = range(4)
+# the contact law's friction and damping power among its outputs (CONTACT_PARTS order)
+_FRICTION_POWER, _DAMPING_POWER = 10, 11
+
+
+@compiled
+def audit_powers(system, commands, line, kinematics, elements, vessel_position, vessel_velocity):
+    """The energy audit's powers (line, -soil, -friction, damping) at one state [W].
+
+    As :func:`ploughsim.model.loads.evaluate_loads` and
+    :meth:`ploughsim.cosimulation.energy_audit.EnergyAudit.integrate` sum them for a
+    straight elastic line and no winch, in their order: friction of shoe 0, shoe 1, heel;
+    damping of shoe 0 and its stop, shoe 1 and its stop, heel, the two depth and the two
+    steering cylinders, then the line. ``elements`` are the load kernel's outputs at this
+    state (:func:`ploughsim.engine.reduced.plough_loads.plough_loads`).
+    """
+    arrays, laws = system[8], system[9]
+    tow_point = arrays[4]
+    depth_frame_pins, depth_arm_pins = arrays[5], arrays[6]
+    steering_body_pins, steering_frame_pins = arrays[7], arrays[8]
+    positions, rotations, _, velocities, angular_velocities, _ = kinematics
+    friction = 0.0
+    damping = 0.0
+    for side in range(2):
+        arm, shoe = 2 + side, 4 + side
+        friction += elements[side, _FRICTION_POWER]
+        damping += elements[side, _DAMPING_POWER]
+        if laws[HAS_STOPS] != 0.0:
+            sine = cosine = 0.0
+            for row in range(3):
+                sine += rotations[arm, row, 0] * rotations[shoe, row, 2]
+                cosine += rotations[arm, row, 0] * rotations[shoe, row, 0]
+            rate = 0.0
+            for axis in range(3):
+                rate += (angular_velocities[shoe, axis] - angular_velocities[arm, axis]) * (
+                    rotations[arm, axis, 1]
+                )
+            damping += pitch_stop_law(
+                math.atan2(sine, cosine),
+                rate,
+                laws[STOP_MINIMUM],
+                laws[STOP_MAXIMUM],
+                laws[STOP_STIFFNESS],
+                laws[STOP_DAMPING],
+            )[2]
+    friction += elements[2, _FRICTION_POWER]
+    damping += elements[2, _DAMPING_POWER]
+    soil = elements[SHARE_ROW, 13]
+    # the cylinders' rates; their forces go to scratch arrays (only the power is wanted)
+    force = np.zeros((6, 3))
+    torque = np.zeros((6, 3))
+    for side in range(2):
+        rate = two_pin_cylinder(
+            positions,
+            rotations,
+            velocities,
+            angular_velocities,
+            1,
+            depth_frame_pins[side],
+            2 + side,
+            depth_arm_pins[side],
+            laws[DEPTH_STIFFNESS],
+            laws[DEPTH_DAMPING],
+            commands[side],
+            force,
+            torque,
+        )[2]
+        damping += laws[DEPTH_DAMPING] * rate**2
+    for side in range(2):
+        rate = two_pin_cylinder(
+            positions,
+            rotations,
+            velocities,
+            angular_velocities,
+            0,
+            steering_body_pins[side],
+            1,
+            steering_frame_pins[side],
+            laws[STEERING_STIFFNESS],
+            laws[STEERING_DAMPING],
+            commands[2 + side],
+            force,
+            torque,
+        )[2]
+        damping += laws[STEERING_DAMPING] * rate**2
+    # the line: the bridle as plough_loads places it
+    tip, rotation, omega = positions[0], rotations[0], angular_velocities[0]
+    bridle_arm = rotate(rotation, tow_point[0], tow_point[1], tow_point[2])
+    chord = np.empty(3)
+    closing = np.empty(3)
+    bridle_velocity = np.empty(3)
+    bridle_velocity[0] = velocities[0, 0] + omega[1] * bridle_arm[2] - omega[2] * bridle_arm[1]
+    bridle_velocity[1] = velocities[0, 1] + omega[2] * bridle_arm[0] - omega[0] * bridle_arm[2]
+    bridle_velocity[2] = velocities[0, 2] + omega[0] * bridle_arm[1] - omega[1] * bridle_arm[0]
+    for axis in range(3):
+        chord[axis] = vessel_position[axis] - (tip[axis] + bridle_arm[axis])
+        closing[axis] = vessel_velocity[axis] - bridle_velocity[axis]
+    tension, distance, stretch_rate = elastic_tension_law(
+        chord[0],
+        chord[1],
+        chord[2],
+        closing[0],
+        closing[1],
+        closing[2],
+        line[LINE_STIFFNESS],
+        line[LINE_LENGTH],
+        line[LINE_DAMPING],
+        line[LINE_PAYOUT],
+    )
+    line_power = 0.0
+    if tension > 0.0:
+        for axis in range(3):
+            line_power += tension * chord[axis] / distance * vessel_velocity[axis]
+        if line[LINE_DAMPING] != 0.0:
+            damping += line[LINE_DAMPING] * stretch_rate**2
+    powers = np.empty(4)
+    powers[0], powers[1], powers[2], powers[3] = line_power, -soil, -friction, damping
+    return powers
+
+
+@compiled
+def _needs_python(positions, rotations, velocities, elements, checks) -> bool:
+    """Whether a run check or the first ride-out fires at this state (Python reports it)."""
+    for body in range(positions.shape[0]):
+        for axis in range(3):
+            if not np.isfinite(positions[body, axis]):
+                return True
+    if elements[SHARE_ROW, 0] <= 0.0 and checks[RIDDEN_OUT] == 0.0:
+        return True
+    body = rotations[0]
+    # attitude_from_rotation's pitch and roll
+    pitch = math.asin(max(-1.0, min(1.0, body[2, 0])))
+    roll = math.atan2(body[2, 1], body[2, 2])
+    if abs(pitch) > checks[OVERTURN] or abs(roll) > checks[OVERTURN]:
+        return True
+    speed = math.hypot(velocities[0, 0], velocities[0, 1])
+    return speed > checks[RUNAWAY_FACTOR] * checks[TOW_SPEED] + 1.0
+
+
+@compiled
+def co_simulated_steps(
+    system,
+    trench_columns,
+    trench_count,
+    trench_slope,
+    commands,
+    line,
+    state,
+    elements,
+    first_index,
+    step,
+    count,
+    coefficients,
+    tolerance,
+    matrix,
+    matrix_step,
+    work,
+    vessel,
+    works,
+    last_powers,
+    last_power_time,
+    checks,
+):
+    """Co-simulate and take up to ``count`` steps from the state at ``first_index * step``.
+
+    Parameters
+    ----------
+    system
+        The engine's constant tuple (:mod:`ploughsim.engine.reduced.compiled_step`).
+    trench_columns, trench_count, trench_slope
+        The trench profile's columns (x, floor z, tip y, cross slope) [m, -], filled to
+        ``trench_count[0]`` (updated here) and its slope behind the start [-].
+    commands, line
+        Depth and steering cylinder commands [m]; the line (``LINE_*``), held fixed.
+    state, elements
+        The current state (4, 11) and the load kernel's outputs at it.
+    first_index, step, count
+        The current step's index, the step [s] and the most steps to take.
+    coefficients, tolerance, matrix, matrix_step, work
+        As for :func:`ploughsim.engine.reduced.compiled_step.advance`.
+    vessel
+        The tow point (``STATION``... indices); its station and time are updated here.
+    works, last_powers, last_power_time
+        The energy audit's works [J], its last powers [W] and their time (1,) [s],
+        updated here.
+    checks
+        The run checks' limits (``OVERTURN``... indices).
+
+    Returns
+    -------
+    tuple
+        (steps taken, how it ended (``DONE``, ``PYTHON_STATE``, ``STEP_FAILED``), state,
+        hinge forces, pin forces, elements), the last three of the last accepted step.
+    """
+    ancestors, pivot, hinges_local, pins_local = system[0], system[1], system[2], system[3]
+    terrain = system[10]
+    x_column, z_column, y_column, cross_column = trench_columns
+    capacity = x_column.shape[0]
+    hinges = np.zeros((2, 3))
+    pins = np.zeros((2, 3))
+    current = state
+    for taken in range(count):
+        time = (first_index + taken) * step
+        kinematics = tree_kinematics(
+            current[0], current[1], ancestors, pivot, hinges_local, pins_local
+        )
+        positions, rotations, _, velocities, _, _ = kinematics
+        if _needs_python(positions, rotations, velocities, elements, checks):
+            return taken, PYTHON_STATE, current, hinges, pins, elements
+        tip = positions[0]
+        last = trench_count[0] - 1
+        if tip[0] > x_column[last]:
+            if last + 1 == capacity:  # the profile makes room in Python
+                return taken, PYTHON_STATE, current, hinges, pins, elements
+            x_column[last + 1], z_column[last + 1] = tip[0], tip[2]
+            y_column[last + 1] = tip[1]
+            cross_column[last + 1] = terrain_point(terrain, tip[0], tip[1])[2]
+            trench_count[0] += 1
+        station = vessel[STATION] + vessel[SPEED] * (time - vessel[STATION_TIME])
+        vessel_position = np.array(
+            [vessel[START_X] + station, vessel[START_Y] + 0.0, vessel[HEIGHT]]
+        )
+        vessel_velocity = np.array([vessel[SPEED], 0.0, 0.0])
+        powers = audit_powers(
+            system, commands, line, kinematics, elements, vessel_position, vessel_velocity
+        )
+        interval = time - last_power_time[0]
+        for index in range(4):
+            works[index] += 0.5 * interval * (powers[index] + last_powers[index])
+            last_powers[index] = powers[index]
+        last_power_time[0] = time
+        vessel[STATION], vessel[STATION_TIME] = station, time
+        vessel_states = np.empty((4, 3))
+        vessel_states[0] = vessel_position
+        vessel_states[1] = vessel_velocity
+        vessel_states[2, 0] = vessel[START_X] + (station + vessel[SPEED] * ((time + step) - time))
+        vessel_states[2, 1], vessel_states[2, 2] = vessel_position[1], vessel_position[2]
+        vessel_states[3] = vessel_velocity
+        inputs = (
+            trench_columns,
+            trench_count[0],
+            trench_slope,
+            commands,
+            line,
+            vessel_states,
+            np.array([time, step]),
+        )
+        converged, advanced, new_hinges, new_pins, new_elements = advance(
+            system,
+            inputs,
+            current,
+            time,
+            step,
+            coefficients,
+            tolerance,
+            matrix,
+            matrix_step,
+            work,
+        )
+        if not converged:
+            return taken, STEP_FAILED, current, hinges, pins, elements
+        current, hinges, pins, elements = advanced, new_hinges, new_pins, new_elements
+    return count, DONE, current, hinges, pins, elements
