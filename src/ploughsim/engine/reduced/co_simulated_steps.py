@@ -41,10 +41,9 @@ import numpy as np
 
 from ploughsim.engine.reduced.compiled import compiled
 from ploughsim.engine.reduced.compiled_step import advance
-from ploughsim.engine.reduced.equations import rotate, tree_kinematics
+from ploughsim.engine.reduced.equations import tree_kinematics
 from ploughsim.engine.reduced.plough_loads import (
     DEPTH_DAMPING,
-    DEPTH_STIFFNESS,
     HAS_STOPS,
     LINE_DAMPING,
     LINE_LENGTH,
@@ -52,13 +51,13 @@ from ploughsim.engine.reduced.plough_loads import (
     LINE_STIFFNESS,
     SHARE_ROW,
     STEERING_DAMPING,
-    STEERING_STIFFNESS,
     STOP_DAMPING,
     STOP_MAXIMUM,
     STOP_MINIMUM,
     STOP_STIFFNESS,
+    apply_cylinders,
+    bridle_motion,
 )
-from ploughsim.laws.mechanism import two_pin_cylinder
 from ploughsim.laws.stops import pitch_stop_law
 from ploughsim.laws.terrain import terrain_point
 from ploughsim.laws.towline import elastic_tension_law
@@ -89,9 +88,6 @@ def audit_powers(system, commands, line, kinematics, elements, vessel_position, 
     state (:func:`ploughsim.engine.reduced.plough_loads.plough_loads`).
     """
     arrays, laws = system[8], system[9]
-    tow_point = arrays[4]
-    depth_frame_pins, depth_arm_pins = arrays[5], arrays[6]
-    steering_body_pins, steering_frame_pins = arrays[7], arrays[8]
     positions, rotations, _, velocities, angular_velocities, _ = kinematics
     friction = 0.0
     damping = 0.0
@@ -121,54 +117,26 @@ def audit_powers(system, commands, line, kinematics, elements, vessel_position, 
     damping += elements[2, _DAMPING_POWER]
     soil = elements[SHARE_ROW, 13]
     # the cylinders' rates; their forces go to scratch arrays (only the power is wanted)
-    force = np.zeros((6, 3))
-    torque = np.zeros((6, 3))
+    rates = apply_cylinders(
+        positions,
+        rotations,
+        velocities,
+        angular_velocities,
+        arrays,
+        laws,
+        commands,
+        np.zeros((6, 3)),
+        np.zeros((6, 3)),
+    )
     for side in range(2):
-        rate = two_pin_cylinder(
-            positions,
-            rotations,
-            velocities,
-            angular_velocities,
-            1,
-            depth_frame_pins[side],
-            2 + side,
-            depth_arm_pins[side],
-            laws[DEPTH_STIFFNESS],
-            laws[DEPTH_DAMPING],
-            commands[side],
-            force,
-            torque,
-        )[2]
-        damping += laws[DEPTH_DAMPING] * rate**2
+        damping += laws[DEPTH_DAMPING] * rates[side] ** 2
     for side in range(2):
-        rate = two_pin_cylinder(
-            positions,
-            rotations,
-            velocities,
-            angular_velocities,
-            0,
-            steering_body_pins[side],
-            1,
-            steering_frame_pins[side],
-            laws[STEERING_STIFFNESS],
-            laws[STEERING_DAMPING],
-            commands[2 + side],
-            force,
-            torque,
-        )[2]
-        damping += laws[STEERING_DAMPING] * rate**2
-    # the line: the bridle as plough_loads places it
-    tip, rotation, omega = positions[0], rotations[0], angular_velocities[0]
-    bridle_arm = rotate(rotation, tow_point[0], tow_point[1], tow_point[2])
-    chord = np.empty(3)
-    closing = np.empty(3)
-    bridle_velocity = np.empty(3)
-    bridle_velocity[0] = velocities[0, 0] + omega[1] * bridle_arm[2] - omega[2] * bridle_arm[1]
-    bridle_velocity[1] = velocities[0, 1] + omega[2] * bridle_arm[0] - omega[0] * bridle_arm[2]
-    bridle_velocity[2] = velocities[0, 2] + omega[0] * bridle_arm[1] - omega[1] * bridle_arm[0]
-    for axis in range(3):
-        chord[axis] = vessel_position[axis] - (tip[axis] + bridle_arm[axis])
-        closing[axis] = vessel_velocity[axis] - bridle_velocity[axis]
+        damping += laws[STEERING_DAMPING] * rates[2 + side] ** 2
+    bridle, bridle_velocity = bridle_motion(
+        positions[0], rotations[0], velocities[0], angular_velocities[0], arrays[4]
+    )
+    chord = vessel_position - bridle
+    closing = vessel_velocity - bridle_velocity
     tension, distance, stretch_rate = elastic_tension_law(
         chord[0],
         chord[1],

@@ -137,6 +137,75 @@ def law_parameters(model) -> np.ndarray:
 
 
 @compiled
+def apply_cylinders(
+    positions,
+    rotations,
+    velocities,
+    angular_velocities,
+    model_arrays,
+    laws,
+    commands,
+    force,
+    torque,
+):
+    """Add the depth cylinders' (frame to arm) and the steering cylinders' (body to frame)
+    forces to ``force`` and ``torque`` (6, 3); returns their rates (4,) [m/s], depth port,
+    starboard, then steering port, starboard
+    (:func:`ploughsim.laws.mechanism.two_pin_cylinder`)."""
+    depth_frame_pins, depth_arm_pins = model_arrays[5], model_arrays[6]
+    steering_body_pins, steering_frame_pins = model_arrays[7], model_arrays[8]
+    rates = np.empty(4)
+    for side in range(2):
+        rates[side] = two_pin_cylinder(
+            positions,
+            rotations,
+            velocities,
+            angular_velocities,
+            1,
+            depth_frame_pins[side],
+            2 + side,
+            depth_arm_pins[side],
+            laws[DEPTH_STIFFNESS],
+            laws[DEPTH_DAMPING],
+            commands[side],
+            force,
+            torque,
+        )[2]
+    for side in range(2):
+        rates[2 + side] = two_pin_cylinder(
+            positions,
+            rotations,
+            velocities,
+            angular_velocities,
+            0,
+            steering_body_pins[side],
+            1,
+            steering_frame_pins[side],
+            laws[STEERING_STIFFNESS],
+            laws[STEERING_DAMPING],
+            commands[2 + side],
+            force,
+            torque,
+        )[2]
+    return rates
+
+
+@compiled
+def bridle_motion(tip, rotation, velocity, angular_velocity, tow_point):
+    """World position and velocity (3,) of the bridle, the body's ``tow_point`` [m, m/s]:
+    :math:`\\mathbf p = \\mathbf p_0 + R\\,\\mathbf r`,
+    :math:`\\mathbf v = \\mathbf v_0 + \\boldsymbol\\omega \\times R\\,\\mathbf r`."""
+    bridle_arm = np.array(rotate(rotation, tow_point[0], tow_point[1], tow_point[2]))
+    bridle = tip + bridle_arm
+    omega = angular_velocity
+    bridle_velocity = np.empty(3)
+    bridle_velocity[0] = velocity[0] + omega[1] * bridle_arm[2] - omega[2] * bridle_arm[1]
+    bridle_velocity[1] = velocity[1] + omega[2] * bridle_arm[0] - omega[0] * bridle_arm[2]
+    bridle_velocity[2] = velocity[2] + omega[0] * bridle_arm[1] - omega[1] * bridle_arm[0]
+    return bridle, bridle_velocity
+
+
+@compiled
 def plough_loads(
     positions,
     rotations,
@@ -188,10 +257,10 @@ def plough_loads(
         shoe_points,
         heel_points,
         tow_point,
-        depth_frame_pins,
-        depth_arm_pins,
-        steering_body_pins,
-        steering_frame_pins,
+        _,  # the cylinders' pins: apply_cylinders reads them
+        _,
+        _,
+        _,
     ) = model_arrays
     force = np.zeros((6, 3))
     torque = np.zeros((6, 3))
@@ -316,46 +385,21 @@ def plough_loads(
     for index in range(10):
         elements[SHARE_ROW, 4 + index] = share[index]
 
-    for side in range(2):
-        two_pin_cylinder(
-            positions,
-            rotations,
-            velocities,
-            angular_velocities,
-            1,
-            depth_frame_pins[side],
-            2 + side,
-            depth_arm_pins[side],
-            laws[DEPTH_STIFFNESS],
-            laws[DEPTH_DAMPING],
-            commands[side],
-            force,
-            torque,
-        )
-    for side in range(2):
-        two_pin_cylinder(
-            positions,
-            rotations,
-            velocities,
-            angular_velocities,
-            0,
-            steering_body_pins[side],
-            1,
-            steering_frame_pins[side],
-            laws[STEERING_STIFFNESS],
-            laws[STEERING_DAMPING],
-            commands[2 + side],
-            force,
-            torque,
-        )
+    apply_cylinders(
+        positions,
+        rotations,
+        velocities,
+        angular_velocities,
+        model_arrays,
+        laws,
+        commands,
+        force,
+        torque,
+    )
 
-    bridle_arm = np.array(rotate(rotation, tow_point[0], tow_point[1], tow_point[2]))
-    bridle = tip + bridle_arm
-    omega = angular_velocities[0]
-    bridle_velocity = np.empty(3)
-    bridle_velocity[0] = velocities[0, 0] + omega[1] * bridle_arm[2] - omega[2] * bridle_arm[1]
-    bridle_velocity[1] = velocities[0, 1] + omega[2] * bridle_arm[0] - omega[0] * bridle_arm[2]
-    bridle_velocity[2] = velocities[0, 2] + omega[0] * bridle_arm[1] - omega[1] * bridle_arm[0]
+    bridle, bridle_velocity = bridle_motion(
+        tip, rotation, velocities[0], angular_velocities[0], tow_point
+    )
     chord = vessel_position - bridle
     closing = vessel_velocity - bridle_velocity
     tension, distance, _ = elastic_tension_law(

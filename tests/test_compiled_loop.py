@@ -1,0 +1,134 @@
+"""The fast path (co-simulation compiled between recorded instants) against the Python path.
+
+References: the same compiled engine with its co-simulation in Python at every step
+(``ploughsim.cosimulation.compiled_loop.ENABLED = False``, today's path), and Exudyn.
+The fast path does the same arithmetic as the Python path in another place, so their
+recorded channels agree to round-off; Exudyn agrees within issue 13's bar.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from test_compiled_engine import SANDWAVES, _assert_histories_agree
+from test_dynamics import assert_energy_balances
+
+import ploughsim
+import ploughsim.cosimulation.compiled_loop as compiled_loop
+import ploughsim.cosimulation.divergence as divergence
+
+
+@pytest.fixture(autouse=True)
+def one_thread(monkeypatch):
+    monkeypatch.setenv("NUMBA_NUM_THREADS", "1")
+
+
+def _runs(scenario, monkeypatch):
+    """The Python path's and the fast path's results of a compiled-engine run."""
+    scenario = scenario.with_changes({"solver.engine": "compiled"})
+    runs = {}
+    for fast in (False, True):
+        monkeypatch.setattr(compiled_loop, "ENABLED", fast)
+        runs["fast" if fast else "python"] = ploughsim.simulate(scenario)
+    return runs
+
+
+def _assert_same_to_round_off(python, fast):
+    """Every recorded channel and coordinate within 1e-9 of its scale (largest magnitude).
+
+    Measured on flat sand (10 s) and sandwaves (20 s): all channels bitwise equal but the
+    towline work, 1.7e-16 of scale (the fast path sums the vessel's power over the axes
+    itself, numpy's dot in the Python path). The energies are compared on the scale of the
+    towline work: the damping dissipation of a steady tow is round-off (1e-16 J), and the
+    energy balance error a difference of works (it is 3e-12 of its own scale). The bar
+    catches a trench station or an audit step missed (the trench's length; 1e-4 of scale
+    per step of the works) and the line's damping left out of the audit on the sandwaves.
+    """
+    a, b = python.data, fast.data
+    assert python.termination == fast.termination
+    assert set(a.variables) == set(b.variables)
+    energy_scale = float(np.abs(a.energy_towline_work.values).max())
+    for name in a.variables:
+        x, y = a[name].values, b[name].values
+        assert x.shape == y.shape, name
+        if x.dtype.kind not in "fc" or x.size == 0:
+            assert np.array_equal(x, y), name
+            continue
+        scale = energy_scale if name.startswith("energy_") else np.nanmax(np.abs(x))
+        assert np.array_equal(np.isnan(x), np.isnan(y)), name
+        assert np.nanmax(np.abs(x - y)) <= 1e-9 * max(scale, 1e-300), name
+
+
+def test_flat_sand_fast_path_equals_the_python_path(monkeypatch):
+    scenario = ploughsim.load_scenario("examples/flat_sand.toml").with_changes(
+        {"solver.duration": 10.0}
+    )
+    runs = _runs(scenario, monkeypatch)
+    _assert_same_to_round_off(runs["python"], runs["fast"])
+    # the trench: one station per step ahead, the same stations
+    trench = runs["fast"].data.trench_floor_elevation
+    assert trench.size >= 0.9 * 10.0 / 0.01
+    np.testing.assert_array_equal(trench.values, runs["python"].data.trench_floor_elevation)
+    assert_energy_balances(runs["fast"].data)
+
+
+def test_sandwave_fast_path_equals_the_python_path_and_matches_exudyn(monkeypatch):
+    scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
+        {"seabed.sandwaves": SANDWAVES, "solver.duration": 20.0}
+    )
+    runs = _runs(scenario, monkeypatch)
+    _assert_same_to_round_off(runs["python"], runs["fast"])
+    # the bar of tests/test_compiled_engine.py against the reference engine
+    monkeypatch.setattr(compiled_loop, "ENABLED", True)
+    exudyn = ploughsim.simulate(scenario.with_changes({"solver.engine": "exudyn"}))
+    _assert_histories_agree({"exudyn": exudyn, "compiled": runs["fast"]})
+
+
+def test_a_divergence_between_recorded_instants_stops_the_run_with_its_reason(monkeypatch):
+    """The overturn limit lowered to between the pitches recorded at 2.0 and 2.1 s on the
+    sandwaves: the run stops at a step between two rows (2.05 s), with the Python path's
+    message and its last row kept, on both paths."""
+    scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
+        {"seabed.sandwaves": SANDWAVES, "solver.duration": 4.0, "solver.engine": "compiled"}
+    )
+    undisturbed = ploughsim.simulate(scenario).data
+    pitch = np.abs(undisturbed.pitch.values)  # degrees, rising over the first seconds
+    index = int(np.argmin(np.abs(undisturbed.time.values - 2.0)))
+    assert pitch[index + 1] > pitch[index]
+    limit = math.radians(0.5 * (pitch[index] + pitch[index + 1]))
+    monkeypatch.setattr(divergence, "OVERTURN_ANGLE", limit)
+    monkeypatch.setattr(compiled_loop, "OVERTURN_ANGLE", limit)
+    runs = _runs(scenario, monkeypatch)
+    fast = runs["fast"]
+    assert fast.termination.startswith("diverged: plough overturning")
+    assert fast.termination.endswith("at t = 2.050 s")
+    assert float(fast.data.time[-1]) == pytest.approx(2.05)
+    _assert_same_to_round_off(runs["python"], fast)
+
+
+@pytest.mark.parametrize(
+    ("deck", "changes", "applies"),
+    [
+        ("examples/flat_sand.toml", {}, True),
+        ("examples/flat_sand.toml", {"towline.kind": "rigid"}, True),
+        ("examples/flat_sand.toml", {"solver.engine": "exudyn"}, False),
+        ("examples/route_following.toml", {}, False),  # a steering controller
+        ("examples/sea_state_tow.toml", {}, False),  # heave
+    ],
+)
+def test_the_fast_path_takes_only_the_runs_it_covers(monkeypatch, deck, changes, applies):
+    taken = []
+    run = compiled_loop.run_compiled_loop
+
+    def counted(engine, recorder):
+        taken.append(True)
+        return run(engine, recorder)
+
+    monkeypatch.setattr("ploughsim.simulation.run_compiled_loop", counted)
+    scenario = ploughsim.load_scenario(deck).with_changes(
+        {"solver.engine": "compiled", "solver.duration": 0.5, **changes}
+    )
+    assert ploughsim.simulate(scenario).completed
+    assert bool(taken) is applies
