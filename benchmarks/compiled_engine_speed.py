@@ -7,6 +7,10 @@ the heel on the cut trench, an elastic towline. For each case and step, in one r
 - the Exudyn path's full run (``ploughsim.simulate``, the reference engine);
 - the compiled engine's full run, split into the compiled steps and the Python between
   steps (the co-simulation step and recorder, which still run in Python per step);
+- the fast path's full run (:mod:`ploughsim.cosimulation.compiled_loop`: the co-simulation
+  between recorded instants compiled with the steps, Python at the recorded instants only),
+  split into the compiled calls (the blocks of steps and the single steps at the recorded
+  instants) and the rest (the recorder's rows, the steady start, the results);
 - the compiled engine bare: the same engine and start with no Python between steps
   (``run(None)``), the floor the engine itself sets;
 - the compiled engine's floor: the same steps in one compiled call (``run_steps``: no
@@ -31,6 +35,7 @@ import numba
 import numpy as np
 
 import ploughsim
+import ploughsim.cosimulation.compiled_loop as compiled_loop
 from ploughsim.engine.reduced import ReducedPlough
 from ploughsim.engine.reduced.compiled_step import residual, run_steps, step_loads
 from ploughsim.engine.reduced.equations import tree_kinematics
@@ -60,6 +65,7 @@ class Timings:
     def install(self) -> None:
         timings = self
         run, advance = _Engine.run, _Engine._advance
+        block = _Engine.co_simulated_steps
 
         def timed_run(engine, on_step):
             timings.engines.append(engine)
@@ -72,7 +78,15 @@ class Timings:
             finally:
                 timings.advance += time.perf_counter() - start
 
+        def timed_block(engine, *arguments):
+            start = time.perf_counter()
+            try:
+                return block(engine, *arguments)
+            finally:
+                timings.advance += time.perf_counter() - start
+
         _Engine.run, _Engine._advance = timed_run, timed_advance
+        _Engine.co_simulated_steps = timed_block
 
 
 @numba.njit(cache=False)
@@ -161,6 +175,13 @@ def main(duration: float = 60.0) -> None:
             ploughsim.simulate(case)
             exudyn = time.perf_counter() - start
             timings.advance, timings.bare = 0.0, False
+            compiled_loop.ENABLED = True
+            start = time.perf_counter()
+            ploughsim.simulate(compiled)
+            fast = time.perf_counter() - start
+            fast_compiled = timings.advance
+            compiled_loop.ENABLED = False  # today's path: the co-simulation in Python
+            timings.advance = 0.0
             start = time.perf_counter()
             ploughsim.simulate(compiled)
             full = time.perf_counter() - start
@@ -177,6 +198,8 @@ def main(duration: float = 60.0) -> None:
                 ("exudyn, full run", exudyn),
                 ("compiled, full run", full),
                 ("compiled, steps within the run", in_steps),
+                ("fast path, full run", fast),
+                ("fast path, compiled calls", fast_compiled),
                 ("compiled, bare (no Python per step)", bare),
                 ("compiled, floor (one compiled call)", floor),
             )
@@ -195,7 +218,9 @@ def main(duration: float = 60.0) -> None:
                 f" {100 * evaluations * (per_residual - per_loads) / bare:.0f} %, Newton,"
                 f" call and copies {100 * (1 - evaluations * per_residual / bare):.0f} %;"
                 f" of the full run: Python between steps (co-simulation, recorder)"
-                f" {100 * (full - in_steps) / full:.0f} %"
+                f" {100 * (full - in_steps) / full:.0f} %; of the fast path's: compiled calls"
+                f" {100 * fast_compiled / fast:.0f} %,"
+                f" Python {100 * (1 - fast_compiled / fast):.0f} %"
             )
     print(load())
 
