@@ -8,6 +8,7 @@ recorded channels agree to round-off; Exudyn agrees within issue 13's bar.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -132,3 +133,37 @@ def test_the_fast_path_takes_only_the_runs_it_covers(monkeypatch, deck, changes,
     )
     assert ploughsim.simulate(scenario).completed
     assert bool(taken) is applies
+
+
+@pytest.mark.parametrize(
+    ("height", "duration", "ending", "event_kinds"),
+    [
+        # the 4 m waves: a step fails between two rows (100.46 s)
+        (4.0, 110.0, "diverged: engine stopped: Newton did not converge", ["slope_limit"]),
+        # the 2.5 m waves: the share rides out (211.94 s), then runs away (217.95 s)
+        (2.5, 220.0, "diverged: runaway motion", ["slope_limit", "ride_out"]),
+    ],
+)
+def test_events_and_engine_failures_between_rows_are_the_python_paths(
+    monkeypatch, height, duration, ending, event_kinds
+):
+    """Steep 20 m waves from x = 10 m at the shallowest target: what happens between two
+    recorded instants -- a step that does not converge, the ride-out event, a runaway --
+    is reported with the Python path's time, message and last row (measured: every
+    channel bitwise equal)."""
+    waves = {"wavelength": 20.0, "height": height, "asymmetry": 0.9, "start": 10.0, "taper": 2.0}
+    scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
+        {
+            "seabed.sandwaves": [waves],
+            "control.target_depth": "1.2 m",
+            "solver.duration": duration,
+        }
+    )
+    runs = _runs(scenario, monkeypatch)
+    fast = runs["fast"]
+    assert fast.termination.startswith(ending)
+    assert round(float(fast.data.time[-1]) / 0.1, 6) % 1 != 0  # it ended between rows
+    events = json.loads(fast.data.attrs["events"])
+    assert [event["kind"] for event in events] == event_kinds
+    assert fast.data.attrs["events"] == runs["python"].data.attrs["events"]
+    _assert_same_to_round_off(runs["python"], fast)
