@@ -62,7 +62,7 @@ def _assert_same_to_round_off(python, fast):
         assert np.nanmax(np.abs(x - y)) <= 1e-9 * max(scale, 1e-300), name
 
 
-def test_flat_sand_fast_path_equals_the_python_path(monkeypatch):
+def test_flat_sand_fast_path_equals_the_python_path_and_matches_exudyn(monkeypatch):
     scenario = ploughsim.load_scenario("examples/flat_sand.toml").with_changes(
         {"solver.duration": 10.0}
     )
@@ -73,6 +73,8 @@ def test_flat_sand_fast_path_equals_the_python_path(monkeypatch):
     assert trench.size >= 0.9 * 10.0 / 0.01
     np.testing.assert_array_equal(trench.values, runs["python"].data.trench_floor_elevation)
     assert_energy_balances(runs["fast"].data)
+    exudyn = ploughsim.simulate(scenario.with_changes({"solver.engine": "exudyn"}))
+    _assert_histories_agree({"exudyn": exudyn, "compiled": runs["fast"]})
 
 
 def test_sandwave_fast_path_equals_the_python_path_and_matches_exudyn(monkeypatch):
@@ -81,6 +83,7 @@ def test_sandwave_fast_path_equals_the_python_path_and_matches_exudyn(monkeypatc
     )
     runs = _runs(scenario, monkeypatch)
     _assert_same_to_round_off(runs["python"], runs["fast"])
+    assert_energy_balances(runs["fast"].data)
     # the bar of tests/test_compiled_engine.py against the reference engine
     monkeypatch.setattr(compiled_loop, "ENABLED", True)
     exudyn = ploughsim.simulate(scenario.with_changes({"solver.engine": "exudyn"}))
