@@ -77,14 +77,14 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
         )
         last_powers, last_time = audit.last_powers
         last_power_time = np.array([last_time])
-        trench_count = np.array([trench._count], dtype=np.int64)
-        checks[-1] = 1.0 if step._ridden_out else 0.0
+        trench_count = np.array([trench.count], dtype=np.int64)
+        checks[-1] = 1.0 if step.ridden_out else 0.0
         taken, ending = engine.co_simulated_steps(
             index,
             count,
             (trench_count, vessel_state, audit.works, last_powers, last_power_time, checks),
         )
-        trench._count = int(trench_count[0])
+        trench.count = int(trench_count[0])
         vessel.move_to(vessel_state[0], vessel_state[1])
         audit.continue_from(last_powers, last_power_time[0])
         recorder.count_compiled_steps(taken)

@@ -184,6 +184,11 @@ class CoSimulationStep:
             )
         return motion_divergence(time, signals.pitch, signals.roll, signals.speed, self.model.speed)
 
+    @property
+    def ridden_out(self) -> bool:
+        """Whether the share tip has left the soil during the run (reported once)."""
+        return self._ridden_out
+
     def _towline_length(self) -> float:
         length = getattr(self.model.towline, "unstretched_length", None)  # a table has none
         return float(length if length is not None else self.settings.towline_length)

@@ -99,6 +99,27 @@ class TrenchProfile:
             setattr(self, name, np.resize(getattr(self, name), 2 * self._x.size))
 
     @property
+    def columns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The station buffers (tip x, floor z, tip y, cross slope), valid up to
+        :attr:`count`, for compiled code that reads them, or writes stations into them in
+        place (the compiled co-simulation) and then sets :attr:`count`."""
+        return self._x, self._z, self._y, self._cross
+
+    @property
+    def count(self) -> int:
+        """Stations held in :attr:`columns`."""
+        return self._count
+
+    @count.setter
+    def count(self, value: int) -> None:
+        if not self._count <= value <= self._x.size:
+            raise ValueError(
+                f"trench station count must stay within {self._count} to {self._x.size}, "
+                f"got {value}"
+            )
+        self._count = int(value)
+
+    @property
     def recorded(self) -> int:
         """Number of stations recorded since the start, forgotten ones included."""
         return self._forgotten + self._count

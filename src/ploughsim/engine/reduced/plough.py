@@ -229,8 +229,8 @@ class ReducedPlough(EngineInputs):
         start_position, start_velocity = self.vessel_motion(time)
         end_position, end_velocity = self.vessel_motion(time + step)
         return (
-            (trench._x, trench._z, trench._y, trench._cross),
-            trench._count,
+            trench.columns,
+            trench.count,
             float(trench.slope),
             np.array([*self.depth_cylinder_commands, *self.steering_cylinder_commands]),
             np.array([line.stiffness, line.unstretched_length, line.damping, line.payout_rate]),
@@ -338,7 +338,7 @@ class ReducedPlough(EngineInputs):
         trench_count, vessel, works, last_powers, last_power_time, checks = co_simulation
         taken, ending, packed, hinges, pins, elements = compiled_co_simulated_steps(
             self._system,
-            (trench._x, trench._z, trench._y, trench._cross),
+            trench.columns,
             trench_count,
             float(trench.slope),
             np.array([*self.depth_cylinder_commands, *self.steering_cylinder_commands]),
