@@ -10,8 +10,9 @@ the share depth required for the target DoL, capped at the plough's maximum dept
    against the bollard pull :math:`B`, the vessel-end tension :math:`T_v` against the
    winch's render tension :math:`R`, the bridle tow force :math:`F` against the plough's
    rating :math:`F_r` (each only where the deck gives it). :math:`u \le 1`: done.
-2. Otherwise the tow slows: :math:`u(V) = 1` by Brent's method on
-   :math:`[V_{min}, V_s]`, :math:`V_{min}` the minimum useful speed; for the bollard pull
+2. Otherwise the tow slows: :math:`u(V) = 1` by Brent's method in :math:`\ln V` on
+   :math:`[\ln V_{min}, \ln V_s]`, :math:`V_{min}` the minimum useful speed, to a
+   relative speed tolerance of ``ROOT_TOLERANCE``; for the bollard pull
    alone this is the bollard-limited steady solve (``bollard_limited_start`` of
    :mod:`ploughsim.cosimulation.bollard_limited_start`), the resistance falling with
    speed through the soil's rate term.
@@ -29,16 +30,17 @@ holds the set depth exactly.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import brentq
 
+from ploughsim.build.plough_model import build_plough_model, check_reachable
 from ploughsim.deck.loader import DeckError, Scenario
 from ploughsim.model.towing_limits import horizontal_pull
 from ploughsim.steady import SteadyStateError, steady_state
 
-#: Relative tolerance of the speed and depth roots [-]: 0.3 m/h at 300 m/h, 1.5 mm at
+#: Relative tolerance of the speed and depth roots [-]: at most 0.3 m/h at 300 m/h, 1.5 mm at
 #: 1.5 m, far inside what a survey or a soil estimate can tell apart.
 ROOT_TOLERANCE = 1e-3
 
@@ -118,16 +120,38 @@ WARM_START_DEPTH = 0.02
 
 class _WarmSteady:
     """Steady solves of one node's scenario, each started from the last solution when
-    that is at nearly the same depth."""
+    that is at nearly the same depth.
+
+    The plough model is built once per node, from the node's scenario at the first depth
+    and speed asked; the later solves change only the model's speed and target depth,
+    the two values the steady solve reads of them (:func:`ploughsim.steady.steady_state`).
+    Measured on the route benchmark, rebuilding the model (deck validation and two scans
+    of the linkage's reach) was a fifth of each solve. A new depth is still checked
+    against the linkage's reach, as a build would (:func:`check_reachable`).
+    """
 
     def __init__(self, scenario: Scenario, initial=None):
         self.scenario = scenario
         self.last = initial
+        self.model = None
+
+    def _model_at(self, depth: float, speed: float):
+        if self.model is None:
+            changed = self.scenario.with_changes(
+                {"control.target_depth": depth, "vessel.speed": speed}
+            )
+            self.model = build_plough_model(changed)
+            return self.model
+        model = self.model
+        if depth != model.control.target_depth:
+            model = replace(model, control=replace(model.control, target_depth=depth))
+            check_reachable(model)
+        return replace(model, speed=speed) if speed != model.speed else model
 
     def __call__(self, depth: float, speed: float):
-        changed = self.scenario.with_changes({"control.target_depth": depth, "vessel.speed": speed})
+        model = self._model_at(depth, speed)
         near = self.last is not None and abs(self.last.share_depth - depth) <= WARM_START_DEPTH
-        self.last = steady_state(changed, initial=self.last if near else None)
+        self.last = steady_state(self.scenario, model, initial=self.last if near else None)
         return self.last
 
 
@@ -204,12 +228,22 @@ def _decide(solve, depth: float, limits, shallowest: float) -> dict[str, float]:
             return _channels(steady, limits, {"speed_limited": False, "depth_limited": False})
         slowest, steady_slow = utilisation(depth, limits.minimum_useful_speed)
         if slowest <= 1.0:
-            speed = brentq(
-                lambda v: utilisation(depth, v)[0] - 1.0,
-                limits.minimum_useful_speed,
-                limits.set_speed,
-                xtol=ROOT_TOLERANCE * limits.set_speed,
-                rtol=1e-10,
+            # searched in ln V: the resistance's rate terms are near-linear in ln V, so
+            # Brent's secant steps land near the root in two or three solves, not five
+            ends = {math.log(v): v for v in (limits.minimum_useful_speed, limits.set_speed)}
+
+            def speed_at(log_v: float) -> float:
+                # the bracket ends exactly as solved above (exp(ln V) may differ in the
+                # last bit, and would solve them again)
+                return ends.get(log_v, math.exp(log_v))
+
+            speed = speed_at(
+                brentq(
+                    lambda log_v: utilisation(depth, speed_at(log_v))[0] - 1.0,
+                    *ends,
+                    xtol=ROOT_TOLERANCE,
+                    rtol=1e-10,
+                )
             )
             steady = utilisation(depth, speed)[1]
             return _channels(steady, limits, {"speed_limited": True, "depth_limited": False})
