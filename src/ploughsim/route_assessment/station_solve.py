@@ -151,7 +151,11 @@ class _WarmSteady:
     def __call__(self, depth: float, speed: float):
         model = self._model_at(depth, speed)
         near = self.last is not None and abs(self.last.share_depth - depth) <= WARM_START_DEPTH
-        self.last = steady_state(self.scenario, model, initial=self.last if near else None)
+        # forward differences: half the cost of a solve, the same equilibrium within
+        # Newton's tolerance (see steady_state)
+        self.last = steady_state(
+            self.scenario, model, initial=self.last if near else None, forward_differences=True
+        )
         return self.last
 
 
