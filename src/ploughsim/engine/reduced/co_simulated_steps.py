@@ -46,9 +46,6 @@ from ploughsim.engine.reduced.plough_loads import (
     DEPTH_DAMPING,
     HAS_STOPS,
     LINE_DAMPING,
-    LINE_LENGTH,
-    LINE_PAYOUT,
-    LINE_STIFFNESS,
     SHARE_ROW,
     STEERING_DAMPING,
     STOP_DAMPING,
@@ -56,11 +53,10 @@ from ploughsim.engine.reduced.plough_loads import (
     STOP_MINIMUM,
     STOP_STIFFNESS,
     apply_cylinders,
-    bridle_motion,
+    towline_at_bridle,
 )
 from ploughsim.laws.stops import pitch_stop_law
 from ploughsim.laws.terrain import terrain_point
-from ploughsim.laws.towline import elastic_tension_law
 
 #: How :func:`co_simulated_steps` ended: all steps taken; stopped before the state it
 #: returns (Python takes that state through its own path); or that state's co-simulation
@@ -132,23 +128,10 @@ def audit_powers(system, commands, line, kinematics, elements, vessel_position, 
         damping += laws[DEPTH_DAMPING] * rates[side] ** 2
     for side in range(2):
         damping += laws[STEERING_DAMPING] * rates[2 + side] ** 2
-    bridle, bridle_velocity = bridle_motion(
-        positions[0], rotations[0], velocities[0], angular_velocities[0], arrays[4]
-    )
-    chord = vessel_position - bridle
-    closing = vessel_velocity - bridle_velocity
-    tension, distance, stretch_rate = elastic_tension_law(
-        chord[0],
-        chord[1],
-        chord[2],
-        closing[0],
-        closing[1],
-        closing[2],
-        line[LINE_STIFFNESS],
-        line[LINE_LENGTH],
-        line[LINE_DAMPING],
-        line[LINE_PAYOUT],
-    )
+    _, chord, tension, distance, stretch_rate = towline_at_bridle(
+        positions[0], rotations[0], velocities[0], angular_velocities[0], arrays[4],
+        vessel_position, vessel_velocity, line,
+    )  # fmt: skip
     line_power = 0.0
     if tension > 0.0:
         for axis in range(3):

@@ -206,6 +206,33 @@ def bridle_motion(tip, rotation, velocity, angular_velocity, tow_point):
 
 
 @compiled
+def towline_at_bridle(
+    tip, rotation, velocity, angular_velocity, tow_point, vessel_position, vessel_velocity, line
+):
+    """The elastic towline between the bridle and the vessel: bridle position (3,) [m],
+    chord to the vessel (3,) [m], tension [N], chord length [m] and stretch rate [m/s]
+    (:func:`ploughsim.laws.towline.elastic_tension_law`); ``line`` holds stiffness,
+    unstretched length, damping and payout rate at ``LINE_*``. One function for the
+    loads and the energy audit, so both see the same tension."""
+    bridle, bridle_velocity = bridle_motion(tip, rotation, velocity, angular_velocity, tow_point)
+    chord = vessel_position - bridle
+    closing = vessel_velocity - bridle_velocity
+    tension, distance, stretch_rate = elastic_tension_law(
+        chord[0],
+        chord[1],
+        chord[2],
+        closing[0],
+        closing[1],
+        closing[2],
+        line[LINE_STIFFNESS],
+        line[LINE_LENGTH],
+        line[LINE_DAMPING],
+        line[LINE_PAYOUT],
+    )
+    return bridle, chord, tension, distance, stretch_rate
+
+
+@compiled
 def plough_loads(
     positions,
     rotations,
@@ -397,23 +424,10 @@ def plough_loads(
         torque,
     )
 
-    bridle, bridle_velocity = bridle_motion(
-        tip, rotation, velocities[0], angular_velocities[0], tow_point
-    )
-    chord = vessel_position - bridle
-    closing = vessel_velocity - bridle_velocity
-    tension, distance, _ = elastic_tension_law(
-        chord[0],
-        chord[1],
-        chord[2],
-        closing[0],
-        closing[1],
-        closing[2],
-        line[LINE_STIFFNESS],
-        line[LINE_LENGTH],
-        line[LINE_DAMPING],
-        line[LINE_PAYOUT],
-    )
+    bridle, chord, tension, distance, _ = towline_at_bridle(
+        tip, rotation, velocities[0], angular_velocities[0], tow_point,
+        vessel_position, vessel_velocity, line,
+    )  # fmt: skip
     if tension > 0.0:
         apply_point_force(
             force,
