@@ -3,6 +3,18 @@
 import pytest
 
 
+#: The engines every physics test of the time domain runs on: Exudyn (the reference) and
+#: the compiled reduced-coordinate engine (docs/engine.md), each against the same
+#: independent reference (closed forms, kinematics, the energy audit).
+ENGINES = ["exudyn", "compiled"]
+
+
+@pytest.fixture(scope="module", params=ENGINES)
+def engine(request):
+    """``solver.engine`` of a time-domain physics test: the test runs on both engines."""
+    return request.param
+
+
 @pytest.fixture(scope="module")
 def scheduler():
     """Address of a local Dask cluster of 2 single-threaded worker processes, one per test

@@ -26,9 +26,9 @@ WIRE = {
 }
 
 
-def run(changes: dict):
+def run(changes: dict, engine: str):
     scenario = ploughsim.load_scenario(EXAMPLE).with_changes(
-        {"towline": WIRE, "solver.duration": 12.0, **changes}
+        {"towline": WIRE, "solver.duration": 12.0, "solver.engine": engine, **changes}
     )
     results = ploughsim.simulate(scenario)
     assert results.completed, results.termination
@@ -36,8 +36,8 @@ def run(changes: dict):
 
 
 @pytest.fixture(scope="module")
-def calm():
-    return run({})
+def calm(engine):
+    return run({}, engine)
 
 
 def test_coupled_dynamic_line_keeps_the_catenary_tensions_in_still_conditions(calm):
@@ -80,9 +80,9 @@ def test_line_outputs_of_the_coupled_run_match_the_catenary(calm):
     assert float(data.tow_angle_vessel[-1]) == pytest.approx(top_angle, abs=0.5)
 
 
-def test_vessel_heave_raises_the_tension_spread(calm):
+def test_vessel_heave_raises_the_tension_spread(calm, engine):
     _, quiet = calm
-    _, heaving = run({"vessel.heave_amplitude": "1 m", "vessel.heave_period": "6 s"})
+    _, heaving = run({"vessel.heave_amplitude": "1 m", "vessel.heave_period": "6 s"}, engine)
     late = slice(-600, None)  # the last 6 s: one heave period
     calm_spread = float(quiet.data.tow_force[late].std())
     heave_spread = float(heaving.data.tow_force[late].std())
@@ -90,11 +90,11 @@ def test_vessel_heave_raises_the_tension_spread(calm):
     assert heave_spread > 0.05 * float(quiet.data.tow_force[late].mean())
 
 
-def test_rigid_line_mean_force_equals_the_dynamic_line_mean_in_calm_water(calm):
+def test_rigid_line_mean_force_equals_the_dynamic_line_mean_in_calm_water(calm, engine):
     """Within 1 %: the catenary's sag changes the tow angle a little, and with it the
     skid load and friction."""
     _, dynamic = calm
-    _, rigid = run({"towline": {"kind": "rigid", "length": 250.0}})
+    _, rigid = run({"towline": {"kind": "rigid", "length": 250.0}}, engine)
     late = slice(-300, None)
     assert float(rigid.data.tow_force[late].mean()) == pytest.approx(
         float(dynamic.data.tow_force[late].mean()), rel=0.01

@@ -14,9 +14,9 @@ import ploughsim
 
 
 @pytest.fixture(scope="module")
-def long_onshore_run():
+def long_onshore_run(engine):
     scenario = ploughsim.load_scenario("examples/onshore_field_trial.toml").with_changes(
-        {"solver.duration": 300.0}
+        {"solver.duration": 300.0, "solver.engine": engine}
     )
     return ploughsim.simulate(scenario)
 

@@ -144,12 +144,11 @@ def statics(request):
     scenario = point_contact_scenario(**{"plough.skids.shoe_contact_points": request.param})
     steady = ploughsim.steady_state(scenario)
     expected = closed_form(scenario, steady)
-    results = ploughsim.simulate(scenario)
-    return scenario, steady, expected, results
+    return scenario, steady, expected
 
 
 def test_steady_state_matches_hand_statics(statics):
-    _, steady, (tension, normal, thrust, on_arm, _), _ = statics
+    _, steady, (tension, normal, thrust, on_arm, _) = statics
     assert steady.tow_force == pytest.approx(tension, rel=0.01)
     assert steady.skid_normal_force[0] == pytest.approx(normal, rel=0.01)
     assert steady.depth_cylinder_force[0] == pytest.approx(thrust, rel=0.01)
@@ -165,8 +164,9 @@ def test_steady_state_matches_hand_statics(statics):
     assert joint_world == pytest.approx(on_arm, rel=0.01)
 
 
-def test_settled_time_domain_matches_hand_statics(statics):
-    _, steady, (tension, normal, thrust, on_arm, _), results = statics
+def test_settled_time_domain_matches_hand_statics(statics, engine):
+    scenario, steady, (tension, normal, thrust, on_arm, _) = statics
+    results = ploughsim.simulate(scenario.with_changes({"solver.engine": engine}))
     assert results.completed
     settled = results.data.isel(time=slice(-200, None)).mean("time")
     assert_settled_matches_hand_statics(settled, tension, normal, thrust, on_arm)

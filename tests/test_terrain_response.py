@@ -29,9 +29,14 @@ EXAMPLE = Path(__file__).parent.parent / "examples" / "onshore_field_trial.toml"
 TARGET_DEPTH = 0.8  # the example's
 
 
-def run(seabed_changes: dict, duration: float, speed: float = 1.0):
+def run(seabed_changes: dict, duration: float, engine: str, speed: float = 1.0):
     scenario = ploughsim.load_scenario(EXAMPLE).with_changes(
-        {"vessel.speed": speed, "solver.duration": duration, **seabed_changes}
+        {
+            "vessel.speed": speed,
+            "solver.duration": duration,
+            "solver.engine": engine,
+            **seabed_changes,
+        }
     )
     results = ploughsim.simulate(scenario)
     assert results.completed, results.termination
@@ -54,11 +59,11 @@ def first_order_depth(scenario, tip_x: np.ndarray) -> np.ndarray:
     return np.interp(tip_x, grid, bed - tip_z)
 
 
-def test_a_step_gives_the_lagged_first_order_response():
+def test_a_step_gives_the_lagged_first_order_response(engine):
     height = 0.1
     step_at = 5.0  # world x; the share starts at about -8.4 m, the skids at -0.8 m
     step = {"kind": "step", "position": step_at, "height": height, "width": 0.3}
-    scenario, data = run({"seabed.features": [step]}, duration=24.0)
+    scenario, data = run({"seabed.features": [step]}, duration=24.0, engine=engine)
     tip_x = data.position.values[:, 0]
     depth = data.share_depth.values
     reference = first_order_depth(scenario, tip_x)
@@ -69,12 +74,13 @@ def test_a_step_gives_the_lagged_first_order_response():
     assert after == pytest.approx(TARGET_DEPTH + 0.37 * height, abs=0.1 * height)
 
 
-def test_waves_shorter_than_the_plough_are_bridged():
+def test_waves_shorter_than_the_plough_are_bridged(engine):
     """lambda = L/2: the trench stays level and the depth varies by the wave height."""
     height, wavelength = 0.1, 3.8
     scenario, data = run(
         {"seabed.sandwaves": [{"wavelength": wavelength, "height": height, "start": 2.0}]},
         duration=24.0,
+        engine=engine,
     )
     tip_x = data.position.values[:, 0]
     on_waves = tip_x > 2.0 + 2 * wavelength  # the share past the train's taper
@@ -86,7 +92,7 @@ def test_waves_shorter_than_the_plough_are_bridged():
     assert np.max(np.abs(depth - reference)) < 0.15 * height
 
 
-def test_waves_much_longer_than_the_plough_are_followed():
+def test_waves_much_longer_than_the_plough_are_followed(engine):
     """lambda = 10 L: the depth varies by a small fraction of the wave height."""
     height, wavelength = 0.4, 76.0
     scenario, data = run(
@@ -96,6 +102,7 @@ def test_waves_much_longer_than_the_plough_are_followed():
             ]
         },
         duration=40.0,
+        engine=engine,
     )
     tip_x = data.position.values[:, 0]
     depth = data.share_depth.values

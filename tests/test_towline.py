@@ -283,14 +283,14 @@ def test_heave_family_agrees_with_direct_solves_between_levels(towline: Catenary
         family.end_forces(70.0, 31.5)
 
 
-def test_a_heaving_catenary_run_uses_the_family_and_raises_the_spread() -> None:
+def test_a_heaving_catenary_run_uses_the_family_and_raises_the_spread(engine) -> None:
     from pathlib import Path
 
     import ploughsim
 
     example = Path(__file__).parent.parent / "examples" / "flat_sand.toml"
     line = {"towline.kind": "catenary", "towline.submerged_weight_per_length": 200.0,
-            "solver.duration": 6.0}  # fmt: skip
+            "solver.duration": 6.0, "solver.engine": engine}  # fmt: skip
     scenario = ploughsim.load_scenario(example).with_changes(line)
     calm = ploughsim.simulate(scenario)
     heaving = ploughsim.simulate(

@@ -99,8 +99,10 @@ def test_motion_file_heave_reproduces_the_regular_heave(tmp_path) -> None:
     assert np.abs(measured.vessel_position - regular.vessel_position).max() < 1e-3
 
 
-def test_bollard_limited_vessel_settles_where_the_steady_pull_equals_the_bollard_pull():
-    scenario = ploughsim.load_scenario(EXAMPLE).with_changes({"solver.duration": 40.0})
+def test_bollard_limited_vessel_settles_where_the_steady_pull_equals_the_bollard_pull(engine):
+    scenario = ploughsim.load_scenario(EXAMPLE).with_changes(
+        {"solver.duration": 40.0, "solver.engine": engine}
+    )
     full_speed = ploughsim.steady_state(scenario)
     bollard_pull = 0.85 * full_speed.tow_force
     limited = ploughsim.simulate(

@@ -70,21 +70,21 @@ def test_paid_out_moordyn_line_settles_on_the_catenary_of_its_new_length() -> No
         assert line.tension_at_vessel < 0.9 * before  # paying out slackened the line
 
 
-def heaving(changes: dict):
+def heaving(changes: dict, engine: str):
     scenario = ploughsim.load_scenario(EXAMPLE).with_changes(
         {"solver.duration": 10.0, "vessel.heave_amplitude": "1 m",
-         "vessel.heave_period": "6 s", **changes}
+         "vessel.heave_period": "6 s", "solver.engine": engine, **changes}
     )  # fmt: skip
     results = ploughsim.simulate(scenario)
     assert results.completed, results.termination
     return results.data
 
 
-def test_render_holds_snatch_loads_near_the_render_tension() -> None:
-    free = heaving({})
+def test_render_holds_snatch_loads_near_the_render_tension(engine) -> None:
+    free = heaving({}, engine)
     mean = float(free.tow_force_vessel.mean())
     render, band = 1.05 * mean, 0.05
-    held = heaving({"towline.winch": {"render_tension": render, "render_band": band}})
+    held = heaving({"towline.winch": {"render_tension": render, "render_band": band}}, engine)
     assert float(free.tow_force_vessel.max()) > 1.15 * mean  # heave snatches the line
     assert float(held.tow_force_vessel.max()) <= render * (1.0 + band) * 1.01
     assert float(held.towline_length[-1]) > 250.0  # the winch paid out
@@ -95,8 +95,8 @@ def test_render_holds_snatch_loads_near_the_render_tension() -> None:
     assert abs(float(held.energy_balance_error[-1])) < 0.01
 
 
-def test_vessel_heave_work_closes_the_energy_audit_of_an_elastic_line() -> None:
-    data = heaving({})
+def test_vessel_heave_work_closes_the_energy_audit_of_an_elastic_line(engine) -> None:
+    data = heaving({}, engine)
     assert abs(float(data.energy_balance_error[-1])) < 1e-3
 
 
