@@ -2,7 +2,6 @@
 
 import pytest
 
-
 #: The engines every physics test of the time domain runs on: Exudyn (the reference) and
 #: the compiled reduced-coordinate engine (docs/engine.md), each against the same
 #: independent reference (closed forms, kinematics, the energy audit).
