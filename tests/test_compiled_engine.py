@@ -341,3 +341,65 @@ def test_the_recorder_takes_the_compiled_steps_element_loads_and_rows_are_unchan
     evaluated = ploughsim.simulate(scenario).data
     for name, values in handed.data_vars.items():
         np.testing.assert_array_equal(values.values, evaluated[name].values, err_msg=name)
+
+
+#: The issue's canonical runs not covered above, 20 s each. Largest difference at any
+#: recorded time, measured (2026-12-24, of scale): flat clay 5.7e-10, onshore 2.7e-10,
+#: slope along (3 deg) 1.3e-4 and across (4 deg) 3.4e-8, heave with the elastic line
+#: 2.1e-3, route following without sensor noise 2.6e-10 (all the skid-arm joint force,
+#: where shoe points touch down and lift off; the other channels far below).
+CANONICAL = {
+    "flat clay": ("examples/flat_clay.toml", {}),
+    "onshore": ("examples/onshore_field_trial.toml", {}),
+    "slope along": (
+        "examples/flat_sand.toml",
+        {"seabed.kind": "slope", "seabed.longitudinal_slope": "3 deg"},
+    ),
+    "slope across": (
+        "examples/flat_sand.toml",
+        {"seabed.kind": "slope", "seabed.transverse_slope": "4 deg"},
+    ),
+    "heave, elastic line": (
+        "examples/flat_sand.toml",
+        {"vessel.heave_amplitude": "1 m", "vessel.heave_period": "6 s"},
+    ),
+    "route following, no sensor noise": (
+        "examples/route_following.toml",
+        {
+            "control.steering.position_sensor.noise": 0.0,
+            "control.steering.heading_sensor.noise": 0.0,
+        },
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(CANONICAL), ids=list(CANONICAL))
+def test_canonical_runs_match_exudyn(case):
+    """Issue 13's bar (every recorded time within 0.5 % of scale, means within 0.1 %)."""
+    deck, changes = CANONICAL[case]
+    scenario = ploughsim.load_scenario(deck).with_changes({**changes, "solver.duration": 20.0})
+    _assert_histories_agree(_both_engines(scenario))
+
+
+def test_route_following_with_sensor_noise_matches_exudyn_at_a_tight_newton_tolerance():
+    """With the example's sensor noise (5 cm, 0.1 deg, seeded) the steering servo follows a
+    noisy command, so its force and the skid-arm joint force chatter by their whole scale
+    between steps (10-20 Hz). Round-off between the engines then grows by the Newton
+    tolerance: at the default 100 N the joint force differs by 3.6 % of scale at some
+    recorded time (and Exudyn against itself by 3.5 % when its tolerance is tightened),
+    at 1 N and at 0.1 N by 4.7e-3 (measured; means 3e-6), the other channels by 7.7e-5 at
+    most. So: at 1 N, the issue's bar on every channel but those two, which get 1 % at
+    every time and the issue's 0.1 % on their means. A drift between the engines (a wrong
+    steering law, delay or sensor seed) moves the cross-track path and every channel.
+    """
+    scenario = ploughsim.load_scenario("examples/route_following.toml").with_changes(
+        {"solver.duration": 20.0, "solver.newton_absolute_tolerance": 1.0}
+    )
+    runs = _both_engines(scenario)
+    reference, compiled = runs["exudyn"].data, runs["compiled"].data
+    chattering = {"skid_arm_joint_force", "steering_cylinder_force"}
+    for name, scale in _scales(reference).items():
+        difference = compiled[name].values - reference[name].values
+        bar = 1e-2 if name in chattering else 5e-3
+        assert np.abs(difference).max() <= bar * scale, name
+        assert abs(compiled[name].values.mean() - reference[name].values.mean()) <= 1e-3 * scale
