@@ -81,7 +81,12 @@ def test_frame_shift_puts_resting_nodes_on_ploughsim_seabed() -> None:
         assert line.touchdown_distance() == pytest.approx(175.0, abs=line.segment_length)
 
 
-def test_no_files_left_and_nothing_printed(capfd: pytest.CaptureFixture[str]) -> None:
+def test_no_files_left_and_nothing_printed(
+    capfd: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch, tmp_path
+) -> None:
+    # a private temporary folder: other processes' MoorDyn lines (a parallel test run)
+    # come and go in the shared one and would make the comparison below flaky
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     pattern = os.path.join(tempfile.gettempdir(), "ploughsim_moordyn_*")
     before = set(glob.glob(pattern))
     line = make_line()
