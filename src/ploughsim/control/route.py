@@ -83,6 +83,12 @@ class Route:
         return float(self._stations[-1])
 
     @property
+    def segments(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Segment starts (n, 2), unit tangents (n, 2) and lengths (n,) [m], read-only:
+        what :meth:`station_and_offset` measures against (the compiled rows take them)."""
+        return self._starts, self._tangents, self._lengths
+
+    @property
     def segment_count(self) -> int:
         return len(self._lengths)
 

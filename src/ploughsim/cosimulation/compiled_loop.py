@@ -1,33 +1,44 @@
-"""The fast path of a run: Python only at the recorded instants, compiled steps between.
+"""The fast path of a run: Python only where something happens, compiled steps and rows between.
 
 For the common run -- the compiled engine with every law compiled, fixed depth and
 steering commands (no controller, no schedule), a vessel straight on along x at its set
 speed with no heave, motion series or bollard pull, no winch, a straight elastic or
-rigid line -- the co-simulation between two recorded rows only extends the trench,
-integrates the energy audit, checks the run and moves the vessel. Those steps run in one
-compiled call (:func:`ploughsim.engine.reduced.co_simulated_steps.co_simulated_steps`),
-with the same arithmetic, so the results are those of the Python path to round-off;
-Python (:class:`ploughsim.cosimulation.recorder.Recorder`) takes the recorded instants
-(every ``output.record_period``) and any state where something happens: a check that
-fires, the ride-out event, a full trench buffer, a step that does not converge.
+rigid line -- the co-simulation between two Python instants only extends the trench,
+integrates the energy audit, checks the run, moves the vessel and writes the recorded
+rows. Those steps run in one compiled call
+(:func:`ploughsim.engine.reduced.co_simulated_steps.co_simulated_steps`), with the same
+arithmetic, so the results are those of the Python path to round-off; the rows
+(:func:`ploughsim.engine.reduced.row_channels.row_channels`, every ``output.record_period``)
+go into a preallocated block that is handed to the run's stream when full
+(:meth:`ploughsim.output.stream.RunStream.append_block`). Python
+(:class:`ploughsim.cosimulation.recorder.Recorder`) takes the first state and any state
+where something happens: a check that fires, the ride-out event, a full trench buffer, a
+step that does not converge.
 
-What differs from the Python path: a stop request (Ctrl-C) is polled at the recorded
-instants only, and a run interrupted there keeps no row between two recorded instants.
+What differs from the Python path: a stop request (Ctrl-C) is polled once a block of
+rows (`BLOCK_ROWS`), and a run interrupted there keeps no row between two recorded
+instants.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ploughsim.cosimulation.divergence import OVERTURN_ANGLE, RUNAWAY_SPEED_FACTOR
-from ploughsim.cosimulation.recorder import Recorder
+from ploughsim.cosimulation.recorder import INTERRUPTED, Recorder
 from ploughsim.cosimulation.step import CoSimulationStep
 from ploughsim.engine.reduced import ReducedPlough
+from ploughsim.engine.reduced import row_channels as row
 from ploughsim.engine.reduced.co_simulated_steps import PYTHON_STATE, STEP_FAILED
 from ploughsim.engine.reduced.plough import non_convergence
 
 #: False runs every step's co-simulation in Python (the reference the tests compare with).
 ENABLED = True
+#: Rows written in compiled code before they go to the stream (and a stop request and
+#: the progress bar are seen): 200 rows, 200 s of a run at a 1 s record period.
+BLOCK_ROWS = 200
 
 
 def compiled_loop_applies(engine, step: CoSimulationStep) -> bool:
@@ -44,6 +55,25 @@ def compiled_loop_applies(engine, step: CoSimulationStep) -> bool:
     )
 
 
+def held_values(step: CoSimulationStep) -> np.ndarray:
+    """The row values the fast path holds fixed, as ``row_channels`` takes them (``HELD_*``)."""
+    held = np.zeros(row.HELD_COUNT)
+    signals = step.closed_loop.signals
+    held[row.HELD_STEERING_COMMAND] = signals["steering_angle_command"]
+    held[row.HELD_DEPTH_COMMAND] = signals["depth_cylinder_command"]
+    held[row.HELD_ESTIMATED_DEPTH] = signals["estimated_share_depth"]
+    held[row.HELD_TARGET_DEPTH] = signals["target_depth"]
+    held[row.HELD_ACTUATOR_WORK] = step.closed_loop.actuator_work
+    held[row.HELD_TOUCHDOWN] = step.touchdown_distance
+    held[row.HELD_TOWLINE_LENGTH] = step.towline_length
+    held[row.HELD_PAYOUT_RATE] = 0.0  # no winch on the fast path
+    held[row.HELD_SET_SPEED] = step.vessel.set_speed
+    held[row.HELD_START_X] = step.start_x
+    heading = step.vessel.track.pose_at_station(step.vessel.station[0])[1]
+    held[row.HELD_TRACK_COS], held[row.HELD_TRACK_SIN] = math.cos(heading), math.sin(heading)
+    return held
+
+
 def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
     """Integrate to the end time as :meth:`ReducedPlough.run` with ``recorder`` would.
 
@@ -57,11 +87,19 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
     vessel, audit, trench = step.vessel, step.audit, step.trench
     checks = np.array([OVERTURN_ANGLE, RUNAWAY_SPEED_FACTOR, step.model.speed, 0.0])
     start = np.asarray(vessel.track.start, float)
+    route = tuple(np.ascontiguousarray(part, float) for part in step.closed_loop.route.segments)
+    rows = np.empty((BLOCK_ROWS, row.ROW_WIDTH))
+    row_count = np.zeros(1, dtype=np.int64)
+
+    def store_rows() -> None:
+        recorder.store_block(rows[: row_count[0]])
+        row_count[0] = 0
+
     index = 0
     python_state = True
     while index < steps:
         time = index * time_step
-        if python_state or index % every == 0:
+        if python_state:
             if not recorder(engine.state(time)):
                 return None
             if not engine._advance(time, time_step):
@@ -70,7 +108,9 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
             engine.time = index * time_step
             python_state = False
             continue
-        count = min(steps, (index // every + 1) * every) - index
+        if recorder.stop is not None and recorder.stop.requested:
+            recorder.termination = INTERRUPTED
+            return None
         station, station_time = vessel.station
         vessel_state = np.array(
             [station, station_time, vessel.speed, start[0], start[1], vessel.height]
@@ -81,12 +121,25 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
         checks[-1] = 1.0 if step.ridden_out else 0.0
         taken, ending = engine.co_simulated_steps(
             index,
-            count,
-            (trench_count, vessel_state, audit.works, last_powers, last_power_time, checks),
+            steps - index,
+            (
+                trench_count,
+                vessel_state,
+                audit.works,
+                last_powers,
+                last_power_time,
+                checks,
+                rows,
+                row_count,
+                every,
+                held_values(step),
+                route,
+            ),
         )
         trench.count = int(trench_count[0])
         vessel.move_to(vessel_state[0], vessel_state[1])
         audit.continue_from(last_powers, last_power_time[0])
+        store_rows()  # before any row Python writes
         recorder.count_compiled_steps(taken)
         index += taken
         if ending == STEP_FAILED:
@@ -97,4 +150,7 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
                 return None
             return non_convergence(time, time_step)
         python_state = ending == PYTHON_STATE
+        if recorder.output_error is not None:
+            return None
+    store_rows()
     return None

@@ -124,6 +124,16 @@ class Recorder:
             if crossed:
                 self.progress.update(PROGRESS_STEPS * crossed)
 
+    def store_block(self, block) -> None:
+        """Hand rows written in compiled code (:mod:`ploughsim.cosimulation.compiled_loop`)
+        to the stream, in order after the rows before them; their steps are counted by
+        :meth:`count_compiled_steps`."""
+        if self.output_error is None:
+            try:
+                self.stream.append_block(block)
+            except OSError as error:
+                self.output_error = error
+
     def _store(self, row: PendingRow) -> None:
         """Hand the step's row to the stream if this step is kept; count it either way."""
         self._unkept = None if self._keep else row

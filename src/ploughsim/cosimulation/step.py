@@ -189,6 +189,21 @@ class CoSimulationStep:
         """Whether the share tip has left the soil during the run (reported once)."""
         return self._ridden_out
 
+    @property
+    def start_x(self) -> float | None:
+        """World x of the share tip at the first row, where ``distance`` starts [m]."""
+        return self._start_x
+
+    @property
+    def touchdown_distance(self) -> float:
+        """Bridle to touchdown distance held from the last row that had one [m]."""
+        return self._touchdown
+
+    @property
+    def towline_length(self) -> float:
+        """The unstretched towline length the rows report [m]."""
+        return self._towline_length()
+
     def _towline_length(self) -> float:
         length = getattr(self.model.towline, "unstretched_length", None)  # a table has none
         return float(length if length is not None else self.settings.towline_length)

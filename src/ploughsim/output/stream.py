@@ -207,6 +207,9 @@ class RunStream:
         self.chunk_rows = CHUNK_ROWS if chunk_rows is None else chunk_rows
         self.events: list[dict] = []
         self._rows: list[dict] = []
+        # rows held as columns (blocks of compiled rows, and the rows held before each)
+        self._blocks: list[dict[str, np.ndarray]] = []
+        self._block_rows = 0
         self._reference_mechanical = 0.0
         self._term_names: list[str] | None = None
         self._stations_stored = 0
@@ -220,16 +223,48 @@ class RunStream:
             self._reference_mechanical = results.mechanical_energy(row)
             self._term_names = results.share_term_names(row)
         self._rows.append(row)
+        self._flush_if_due()
+
+    def append_block(self, block: np.ndarray) -> None:
+        """Take rows the compiled engine wrote (k, ``ROW_WIDTH``,
+        :mod:`ploughsim.engine.reduced.row_channels`), after the rows taken before them."""
+        if len(block) == 0:
+            return
+        columns = results.block_columns(np.array(block))  # a copy: the block is reused
+        if self._term_names is None:  # the first row: the run's reference values
+            first = {name: values[0] for name, values in columns.items()}
+            self._reference_mechanical = results.mechanical_energy(first)
+            self._term_names = []
+        self._hold_rows_as_columns()
+        self._blocks.append(columns)
+        self._block_rows += len(block)
+        self._flush_if_due()
+
+    def _hold_rows_as_columns(self) -> None:
+        if self._rows:
+            self._blocks.append(results.row_columns(self._rows))
+            self._block_rows += len(self._rows)
+            self._rows = []
+
+    def _flush_if_due(self) -> None:
         due = clock.monotonic() - self._last_flush > CHUNK_SECONDS
-        if len(self._rows) >= self.chunk_rows or due:
+        if len(self._rows) + self._block_rows >= self.chunk_rows or due:
             self.flush()
 
     def flush(self, termination: str = RUNNING_TERMINATION) -> None:
         """Store the held rows and the trench's new stations as one chunk."""
-        variables = results.time_variables(self._rows, self._reference_mechanical)
+        if self._blocks:
+            self._hold_rows_as_columns()
+            columns = {
+                name: np.concatenate([block[name] for block in self._blocks])
+                for name in self._blocks[0]
+            }
+            variables = results.column_variables(columns, self._reference_mechanical)
+        else:  # rows only: as they always were
+            variables = results.time_variables(self._rows, self._reference_mechanical)
         variables |= self._new_trench_stations()
         self.sink.append(variables, self._labels(), self._attributes(termination))
-        self._rows = []
+        self._rows, self._blocks, self._block_rows = [], [], 0
         self._last_flush = clock.monotonic()
 
     def finish(self, termination: str) -> xr.Dataset:

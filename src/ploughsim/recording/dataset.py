@@ -67,22 +67,66 @@ def time_variables(rows: list[dict], reference_mechanical: float) -> dict[str, t
         balance error and, when the rows carry them, the share force terms and the dynamic
         towline's node positions.
     """
+    return column_variables(row_columns(rows), reference_mechanical)
+
+
+def row_columns(rows: list[dict]) -> dict[str, np.ndarray]:
+    """The recorded rows as one array per variable (rows first), in table order; the
+    share force terms and the dynamic line's nodes only when the rows carry them."""
     count = len(rows)
-    variables = {
-        variable.name: (
-            ("time",),
-            np.array([row[variable.name] for row in rows], float),
-            variable.attributes,
-        )
+    columns = {
+        variable.name: np.array([row[variable.name] for row in rows], float)
         for variable in output_table.COORDINATES
     }
     for variable in output_table.TIME_SERIES:
         name, dims = variable.name, variable.dimensions
-        values = np.array([np.asarray(row[name], float) for row in rows]).reshape(
+        columns[name] = np.array([np.asarray(row[name], float) for row in rows]).reshape(
             (count, *[DIMENSION_SIZES[d] for d in dims])
         )
-        variables[name] = (("time", *dims), values, variable.attributes)
-    mechanical = np.array([mechanical_energy(row) for row in rows])
+    terms, nodes = output_table.OPTIONAL_SERIES
+    term_names = share_term_names(rows[0]) if rows else []
+    if term_names:  # the wedge model reports its terms; the calibrated lumps have none
+        columns[terms.name] = np.array([[row[terms.name][n] for n in term_names] for row in rows])
+    if rows and rows[0][nodes.name] is not None:  # the dynamic line's shape
+        columns[nodes.name] = np.array([row[nodes.name] for row in rows])
+    return columns
+
+
+def block_columns(block: np.ndarray) -> dict[str, np.ndarray]:
+    """Rows written by the compiled engine (k, ``ROW_WIDTH``) as :func:`row_columns` gives
+    them (:data:`ploughsim.engine.reduced.row_channels.ROW_LAYOUT`: every coordinate and
+    time series, none of the optional ones)."""
+    from ploughsim.engine.reduced.row_channels import ROW_LAYOUT, ROW_OFFSETS
+
+    count = block.shape[0]
+    columns = {}
+    for variable in (*output_table.COORDINATES, *output_table.TIME_SERIES):
+        at, shape = ROW_OFFSETS[variable.name], [DIMENSION_SIZES[d] for d in variable.dimensions]
+        width = dict(ROW_LAYOUT)[variable.name]
+        columns[variable.name] = block[:, at : at + width].reshape((count, *shape))
+    return columns
+
+
+def column_mechanical_energy(columns: dict[str, np.ndarray]) -> np.ndarray:
+    """Potential plus kinetic plus elastic energy of every row of ``columns`` [J]."""
+    return sum(columns[name] for name in MECHANICAL_ENERGY)
+
+
+def column_variables(columns: dict[str, np.ndarray], reference_mechanical: float):
+    """The time-series variables (dims, values, attrs) of rows given as columns
+    (:func:`row_columns`, :func:`block_columns`), the energy balance error included
+    (see :func:`time_variables`)."""
+    variables = {
+        variable.name: (("time",), columns[variable.name], variable.attributes)
+        for variable in output_table.COORDINATES
+    }
+    for variable in output_table.TIME_SERIES:
+        variables[variable.name] = (
+            ("time", *variable.dimensions),
+            columns[variable.name],
+            variable.attributes,
+        )
+    mechanical = column_mechanical_energy(columns)
     work = variables["energy_towline_work"][1] + variables["energy_actuator_work"][1]
     dissipated = sum(variables[name][1] for name in DISSIPATION)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -91,20 +135,13 @@ def time_variables(rows: list[dict], reference_mechanical: float) -> dict[str, t
         )
     balance = output_table.ENERGY_BALANCE_ERROR
     variables[balance.name] = (("time",), error, balance.attributes)
-    terms, nodes = output_table.OPTIONAL_SERIES
-    term_names = share_term_names(rows[0]) if rows else []
-    if term_names:  # the wedge model reports its terms; the calibrated lumps have none
-        variables[terms.name] = (
-            ("time", *terms.dimensions),
-            np.array([[row[terms.name][n] for n in term_names] for row in rows]),
-            terms.attributes,
-        )
-    if rows and rows[0][nodes.name] is not None:  # the dynamic line's shape
-        variables[nodes.name] = (
-            ("time", *nodes.dimensions),
-            np.array([row[nodes.name] for row in rows]),
-            nodes.attributes,
-        )
+    for variable in output_table.OPTIONAL_SERIES:
+        if variable.name in columns:
+            variables[variable.name] = (
+                ("time", *variable.dimensions),
+                columns[variable.name],
+                variable.attributes,
+            )
     return variables
 
 

@@ -48,20 +48,16 @@ from ploughsim.engine.reduced.plough_loads import (
     LINE_DAMPING,
     SHARE_ROW,
     STEERING_DAMPING,
-    STOP_DAMPING,
-    STOP_MAXIMUM,
-    STOP_MINIMUM,
-    STOP_STIFFNESS,
-    apply_cylinders,
     towline_at_bridle,
 )
-from ploughsim.laws.stops import pitch_stop_law
+from ploughsim.engine.reduced.row_channels import cylinder_outputs, row_channels, shoe_stop
 from ploughsim.laws.terrain import terrain_point
 
 #: How :func:`co_simulated_steps` ended: all steps taken; stopped before the state it
-#: returns (Python takes that state through its own path); or that state's co-simulation
-#: done but its step did not converge.
-DONE, PYTHON_STATE, STEP_FAILED = 0, 1, 2
+#: returns (Python takes that state through its own path); that state's co-simulation
+#: done but its step did not converge; or stopped before a recorded instant with the
+#: block of rows full (Python stores it and calls again).
+DONE, PYTHON_STATE, STEP_FAILED, ROWS_FULL = 0, 1, 2, 3
 #: Indices of the ``vessel`` vector: station [m], time of the station [s], speed [m/s],
 #: the track's start x and y and its height [m].
 STATION, STATION_TIME, SPEED, START_X, START_Y, HEIGHT = range(6)
@@ -88,46 +84,20 @@ def audit_powers(system, commands, line, kinematics, elements, vessel_position, 
     friction = 0.0
     damping = 0.0
     for side in range(2):
-        arm, shoe = 2 + side, 4 + side
         friction += elements[side, _FRICTION_POWER]
         damping += elements[side, _DAMPING_POWER]
         if laws[HAS_STOPS] != 0.0:
-            sine = cosine = 0.0
-            for row in range(3):
-                sine += rotations[arm, row, 0] * rotations[shoe, row, 2]
-                cosine += rotations[arm, row, 0] * rotations[shoe, row, 0]
-            rate = 0.0
-            for axis in range(3):
-                rate += (angular_velocities[shoe, axis] - angular_velocities[arm, axis]) * (
-                    rotations[arm, axis, 1]
-                )
-            damping += pitch_stop_law(
-                math.atan2(sine, cosine),
-                rate,
-                laws[STOP_MINIMUM],
-                laws[STOP_MAXIMUM],
-                laws[STOP_STIFFNESS],
-                laws[STOP_DAMPING],
-            )[2]
+            damping += shoe_stop(rotations, angular_velocities, side, laws)[3]
     friction += elements[2, _FRICTION_POWER]
     damping += elements[2, _DAMPING_POWER]
     soil = elements[SHARE_ROW, 13]
-    # the cylinders' rates; their forces go to scratch arrays (only the power is wanted)
-    rates = apply_cylinders(
-        positions,
-        rotations,
-        velocities,
-        angular_velocities,
-        arrays,
-        laws,
-        commands,
-        np.zeros((6, 3)),
-        np.zeros((6, 3)),
+    cylinders = cylinder_outputs(
+        positions, rotations, velocities, angular_velocities, arrays, laws, commands
     )
     for side in range(2):
-        damping += laws[DEPTH_DAMPING] * rates[side] ** 2
+        damping += laws[DEPTH_DAMPING] * cylinders[side, 2] ** 2
     for side in range(2):
-        damping += laws[STEERING_DAMPING] * rates[2 + side] ** 2
+        damping += laws[STEERING_DAMPING] * cylinders[2 + side, 2] ** 2
     _, chord, tension, distance, stretch_rate = towline_at_bridle(
         positions[0], rotations[0], velocities[0], angular_velocities[0], arrays[4],
         vessel_position, vessel_velocity, line,
@@ -172,6 +142,7 @@ def co_simulated_steps(
     line,
     state,
     elements,
+    reactions,
     first_index,
     step,
     count,
@@ -185,8 +156,14 @@ def co_simulated_steps(
     last_powers,
     last_power_time,
     checks,
+    rows,
+    row_count,
+    every,
+    held,
+    route,
 ):
-    """Co-simulate and take up to ``count`` steps from the state at ``first_index * step``.
+    """Co-simulate and take up to ``count`` steps from the state at ``first_index * step``,
+    writing the row of every recorded instant (every ``every`` steps) into ``rows``.
 
     Parameters
     ----------
@@ -197,8 +174,9 @@ def co_simulated_steps(
         ``trench_count[0]`` (updated here) and its slope behind the start [-].
     commands, line
         Depth and steering cylinder commands [m]; the line (``LINE_*``), held fixed.
-    state, elements
-        The current state (4, 11) and the load kernel's outputs at it.
+    state, elements, reactions
+        The current state (4, 11), the load kernel's outputs at it and its joint reactions
+        (hinge and pin forces, (2, 2, 3), world axes [N]).
     first_index, step, count
         The current step's index, the step [s] and the most steps to take.
     coefficients, tolerance, matrix, matrix_step, work
@@ -210,22 +188,33 @@ def co_simulated_steps(
         updated here.
     checks
         The run checks' limits (``OVERTURN``... indices).
+    rows, row_count, every
+        The block of recorded rows (n, :data:`~ploughsim.engine.reduced.row_channels.
+        ROW_WIDTH`), filled to ``row_count[0]`` (updated here), and the steps between
+        two recorded instants.
+    held, route
+        As for :func:`~ploughsim.engine.reduced.row_channels.row_channels`.
 
     Returns
     -------
     tuple
-        (steps taken, how it ended (``DONE``, ``PYTHON_STATE``, ``STEP_FAILED``), state,
-        hinge forces, pin forces, elements), the last three of the last accepted step.
+        (steps taken, how it ended (``DONE``, ``PYTHON_STATE``, ``ROWS_FULL``,
+        ``STEP_FAILED``), state, hinge forces, pin forces, elements), the last three of
+        the last accepted step.
     """
     ancestors, pivot, hinges_local, pins_local = system[0], system[1], system[2], system[3]
     terrain = system[10]
     x_column, z_column, y_column, cross_column = trench_columns
     capacity = x_column.shape[0]
-    hinges = np.zeros((2, 3))
-    pins = np.zeros((2, 3))
+    hinges = reactions[0].copy()
+    pins = reactions[1].copy()
     current = state
     for taken in range(count):
-        time = (first_index + taken) * step
+        index = first_index + taken
+        time = index * step
+        recorded = index % every == 0
+        if recorded and row_count[0] == rows.shape[0]:  # Python stores the block
+            return taken, ROWS_FULL, current, hinges, pins, elements
         kinematics = tree_kinematics(
             current[0], current[1], ancestors, pivot, hinges_local, pins_local
         )
@@ -250,11 +239,18 @@ def co_simulated_steps(
             system, commands, line, kinematics, elements, vessel_position, vessel_velocity
         )
         interval = time - last_power_time[0]
-        for index in range(4):
-            works[index] += 0.5 * interval * (powers[index] + last_powers[index])
-            last_powers[index] = powers[index]
+        for audit in range(4):
+            works[audit] += 0.5 * interval * (powers[audit] + last_powers[audit])
+            last_powers[audit] = powers[audit]
         last_power_time[0] = time
         vessel[STATION], vessel[STATION_TIME] = station, time
+        if recorded:
+            row_channels(
+                system, commands, line, kinematics, elements, hinges, pins,
+                vessel_position, vessel_velocity, time, works, held, route,
+                rows[row_count[0]],
+            )  # fmt: skip
+            row_count[0] += 1
         vessel_states = np.empty((4, 3))
         vessel_states[0] = vessel_position
         vessel_states[1] = vessel_velocity
@@ -283,6 +279,8 @@ def co_simulated_steps(
             work,
         )
         if not converged:
+            if recorded:  # Python records this state again, its row included
+                row_count[0] -= 1
             return taken, STEP_FAILED, current, hinges, pins, elements
         current, hinges, pins, elements = advanced, new_hinges, new_pins, new_elements
     return count, DONE, current, hinges, pins, elements

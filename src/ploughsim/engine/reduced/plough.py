@@ -328,14 +328,18 @@ class ReducedPlough(EngineInputs):
         """Up to ``count`` steps from the current state in one compiled call, each with the
         co-simulation of :func:`~ploughsim.engine.reduced.co_simulated_steps.
         co_simulated_steps` before it (``co_simulation``: its trench count, vessel,
-        works, last powers, their time and checks arrays, updated in place).
+        works, last powers, their time and checks arrays, updated in place, then the block
+        of rows, its count, the steps between recorded instants, the held values and the
+        route).
 
         Returns (steps taken, how the call ended); the engine holds the state reached.
         """
         state = self._state
         packed = np.array([state.q, state.rates, state.accelerations, state.algorithmic])
         trench = self.trench
-        trench_count, vessel, works, last_powers, last_power_time, checks = co_simulation
+        trench_count, vessel, works, last_powers, last_power_time, checks, *recording = (
+            co_simulation
+        )
         taken, ending, packed, hinges, pins, elements = compiled_co_simulated_steps(
             self._system,
             trench.columns,
@@ -352,6 +356,7 @@ class ReducedPlough(EngineInputs):
             ),
             packed,
             self.last_evaluations.elements,
+            np.array(self._reactions),
             first_index,
             self.settings.time_step,
             count,
@@ -365,6 +370,7 @@ class ReducedPlough(EngineInputs):
             last_powers,
             last_power_time,
             checks,
+            *recording,
         )
         if taken > 0:  # the last accepted step's state, reactions and element loads
             self._state = StepState(packed[0], packed[1], packed[2], packed[3])
