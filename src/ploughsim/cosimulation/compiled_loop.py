@@ -28,8 +28,9 @@ import numpy as np
 
 from ploughsim.cosimulation.divergence import OVERTURN_ANGLE, RUNAWAY_SPEED_FACTOR
 from ploughsim.cosimulation.recorder import INTERRUPTED, Recorder
-from ploughsim.cosimulation.step import CoSimulationStep
+from ploughsim.cosimulation.step import EPISODE_GAP, CoSimulationStep
 from ploughsim.engine.reduced import ReducedPlough
+from ploughsim.engine.reduced import co_simulated_steps as steps_module
 from ploughsim.engine.reduced import row_channels as row
 from ploughsim.engine.reduced.co_simulated_steps import PYTHON_STATE, STEP_FAILED
 from ploughsim.engine.reduced.plough import non_convergence
@@ -49,7 +50,7 @@ def compiled_loop_applies(engine, step: CoSimulationStep) -> bool:
         and engine.compiled
         and not step.closed_loop.active
         and step.winch is None
-        and step.vessel.straight_at_constant_speed
+        and step.vessel.straight_without_series
         and engine.vessel_motion == step.vessel.motion
         and step.settings.record_every > 1
     )
@@ -74,6 +75,38 @@ def held_values(step: CoSimulationStep) -> np.ndarray:
     return held
 
 
+def vessel_values(step: CoSimulationStep) -> np.ndarray:
+    """The tow point as ``co_simulated_steps`` takes it (its ``vessel`` vector)."""
+    vessel = step.vessel
+    values = np.zeros(steps_module.VESSEL_COUNT)
+    station, station_time = vessel.station
+    start = np.asarray(vessel.track.start, float)
+    values[steps_module.STATION : steps_module.HEIGHT + 1] = (
+        station,
+        station_time,
+        vessel.speed,
+        start[0],
+        start[1],
+        vessel.height,
+    )
+    if vessel.heave is not None:
+        values[steps_module.HEAVE_AMPLITUDE] = vessel.heave.amplitude
+        values[steps_module.HEAVE_OMEGA] = vessel.heave.omega
+    drive = vessel.drive
+    if drive is not None:
+        values[steps_module.HAS_DRIVE : steps_module.RESPONSE_TIME + 1] = (
+            1.0,
+            drive.set_speed,
+            drive.bollard_pull,
+            drive.mass,
+            drive.response_time,
+        )
+    values[steps_module.LIMITED_TIME] = step.pull_limited_time
+    values[steps_module.EPISODE_GAP] = EPISODE_GAP
+    values[steps_module.PULL] = vessel.pull
+    return values
+
+
 def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
     """Integrate to the end time as :meth:`ReducedPlough.run` with ``recorder`` would.
 
@@ -86,7 +119,6 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
     every = recorder.record_every
     vessel, audit, trench = step.vessel, step.audit, step.trench
     checks = np.array([OVERTURN_ANGLE, RUNAWAY_SPEED_FACTOR, step.model.speed, 0.0])
-    start = np.asarray(vessel.track.start, float)
     route = tuple(np.ascontiguousarray(part, float) for part in step.closed_loop.route.segments)
     rows = np.empty((BLOCK_ROWS, row.ROW_WIDTH))
     row_count = np.zeros(1, dtype=np.int64)
@@ -111,10 +143,7 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
         if recorder.stop is not None and recorder.stop.requested:
             recorder.termination = INTERRUPTED
             return None
-        station, station_time = vessel.station
-        vessel_state = np.array(
-            [station, station_time, vessel.speed, start[0], start[1], vessel.height]
-        )
+        vessel_state = vessel_values(step)
         last_powers, last_time = audit.last_powers
         last_power_time = np.array([last_time])
         trench_count = np.array([trench.count], dtype=np.int64)
@@ -137,7 +166,13 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
             ),
         )
         trench.count = int(trench_count[0])
-        vessel.move_to(vessel_state[0], vessel_state[1])
+        vessel.move_to(
+            vessel_state[steps_module.STATION],
+            vessel_state[steps_module.STATION_TIME],
+            vessel_state[steps_module.SPEED],
+            vessel_state[steps_module.PULL],
+        )
+        step.pull_limited_time = vessel_state[steps_module.LIMITED_TIME]
         audit.continue_from(last_powers, last_power_time[0])
         store_rows()  # before any row Python writes
         recorder.count_compiled_steps(taken)

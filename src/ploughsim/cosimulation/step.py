@@ -190,6 +190,15 @@ class CoSimulationStep:
         return self._ridden_out
 
     @property
+    def pull_limited_time(self) -> float:
+        """Time of the last step at the bollard pull [s] (-inf before any)."""
+        return self._pull_limited
+
+    @pull_limited_time.setter
+    def pull_limited_time(self, time: float) -> None:
+        self._pull_limited = float(time)
+
+    @property
     def start_x(self) -> float | None:
         """World x of the share tip at the first row, where ``distance`` starts [m]."""
         return self._start_x

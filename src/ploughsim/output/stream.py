@@ -24,6 +24,7 @@ import netCDF4
 import numpy as np
 import xarray as xr
 
+from ploughsim.laws.terrain import terrain_points
 from ploughsim.output.writers import netcdf_safe_attributes
 from ploughsim.recording import dataset as results
 
@@ -281,5 +282,18 @@ class RunStream:
     def _new_trench_stations(self) -> dict[str, tuple]:
         stations, floor = self.trench.stations_since(self._stations_stored)
         self._stations_stored = self.trench.recorded
-        seabed = np.array([float(self._seabed.height(float(x), 0.0)) for x in stations])
-        return results.trench_variables(stations, floor, seabed, self.trench.start_x)
+        return results.trench_variables(
+            stations, floor, self._seabed_heights(stations), self.trench.start_x
+        )
+
+    def _seabed_heights(self, stations: np.ndarray) -> np.ndarray:
+        """Seabed elevation at the stations on y = 0 [m]: the compiled terrain law in one
+        call for a bed it encodes (the scalar path's own law, so the same values; a route
+        tow has millions of stations), else point by point."""
+        table = getattr(self._seabed, "table", None)
+        if table is None or table.shape[0] == 0:
+            return np.array([float(self._seabed.height(float(x), 0.0)) for x in stations])
+        x = np.ascontiguousarray(stations, float)
+        heights, slopes_x, slopes_y = np.empty_like(x), np.empty_like(x), np.empty_like(x)
+        terrain_points(table, x, np.zeros_like(x), heights, slopes_x, slopes_y)
+        return heights

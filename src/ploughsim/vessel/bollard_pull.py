@@ -22,8 +22,9 @@ Propulsion, 4th ed., 2019, ch. 6).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+
+from ploughsim.laws.vessel import bollard_speed_law, bollard_thrust_law
 
 
 @dataclass(frozen=True)
@@ -53,8 +54,9 @@ class BollardPullDrive:
 
     def thrust(self, speed: float, pull: float) -> float:
         """Thrust :math:`F` [N] at speed V [m/s] against the horizontal pull P [N]."""
-        wanted = pull + self.mass * (self.set_speed - speed) / self.response_time
-        return min(self.bollard_pull, max(0.0, wanted))
+        return bollard_thrust_law(
+            speed, pull, self.set_speed, self.bollard_pull, self.mass, self.response_time
+        )
 
     def next_speed(self, speed: float, pull: float, time_step: float) -> float:
         """Speed after ``time_step`` [s] from V [m/s] under the pull P [N] (>= 0) [m/s].
@@ -62,7 +64,12 @@ class BollardPullDrive:
         The first-order response is integrated exactly over the step while the thrust is
         not limited (so any step is stable); a limited thrust is integrated explicitly.
         """
-        if self.thrust(speed, pull) < self.bollard_pull:
-            decay = math.exp(-time_step / self.response_time)
-            return max(0.0, self.set_speed + (speed - self.set_speed) * decay)
-        return max(0.0, speed + time_step * (self.bollard_pull - pull) / self.mass)
+        return bollard_speed_law(
+            speed,
+            pull,
+            time_step,
+            self.set_speed,
+            self.bollard_pull,
+            self.mass,
+            self.response_time,
+        )

@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
+from ploughsim.laws.vessel import regular_heave_law
+
 Heave = Callable[[float], tuple[float, float]]
 
 
@@ -27,6 +29,8 @@ def regular_heave(amplitude: float, period: float) -> Heave | None:
     omega = 2.0 * math.pi / period
 
     def heave(time: float) -> tuple[float, float]:
-        return amplitude * math.sin(omega * time), amplitude * omega * math.cos(omega * time)
+        return regular_heave_law(amplitude, omega, time)
+
+    heave.amplitude, heave.omega = amplitude, omega  # what the compiled fast path takes
 
     return heave

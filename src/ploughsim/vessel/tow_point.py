@@ -106,14 +106,28 @@ class VesselTowPoint:
         )
 
     @property
+    def straight_without_series(self) -> bool:
+        """Whether the tow point goes straight on along x, with no motion series (a
+        regular heave and a bollard-pull limit allowed): what the compiled fast path
+        moves (:mod:`ploughsim.cosimulation.compiled_loop`)."""
+        return isinstance(self.track, _StraightTrack) and self.series is None
+
+    @property
     def station(self) -> tuple[float, float]:
         """The station of the last :meth:`update` and its time [m, s]."""
         return self._station, self._time
 
-    def move_to(self, station: float, time: float) -> None:
-        """Set the station reached at ``time`` [m, s], as :meth:`update` steps to it (for
-        a tow point :attr:`straight_at_constant_speed`, moved on in compiled code)."""
+    def move_to(
+        self, station: float, time: float, speed: float | None = None, pull: float | None = None
+    ) -> None:
+        """Set the station reached at ``time`` [m, s], and the speed [m/s] and pull [N]
+        there, as :meth:`update` steps to it (for a tow point moved on in compiled code,
+        :attr:`straight_without_series`)."""
         self._station, self._time = float(station), float(time)
+        if speed is not None:
+            self._speed = float(speed)
+        if pull is not None:
+            self.pull = float(pull)
 
     def vertical_motion_extent(self) -> float:
         """Largest rise or fall of the tow point about its track height [m]."""

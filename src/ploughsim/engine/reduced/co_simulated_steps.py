@@ -52,6 +52,7 @@ from ploughsim.engine.reduced.plough_loads import (
 )
 from ploughsim.engine.reduced.row_channels import cylinder_outputs, row_channels, shoe_stop
 from ploughsim.laws.terrain import terrain_point
+from ploughsim.laws.vessel import bollard_speed_law, regular_heave_law
 
 #: How :func:`co_simulated_steps` ended: all steps taken; stopped before the state it
 #: returns (Python takes that state through its own path); that state's co-simulation
@@ -59,8 +60,15 @@ from ploughsim.laws.terrain import terrain_point
 #: block of rows full (Python stores it and calls again).
 DONE, PYTHON_STATE, STEP_FAILED, ROWS_FULL = 0, 1, 2, 3
 #: Indices of the ``vessel`` vector: station [m], time of the station [s], speed [m/s],
-#: the track's start x and y and its height [m].
-STATION, STATION_TIME, SPEED, START_X, START_Y, HEIGHT = range(6)
+#: the track's start x and y and its height [m]; the regular heave's amplitude [m] (0:
+#: none) and angular frequency [rad/s]; 1.0 with a bollard-pull drive, its set speed
+#: [m/s], bollard pull [N], mass [kg] and response time [s], the time of the last step at
+#: the bollard pull [s] and the gap that makes a new episode of it [s]; the pull [N].
+(
+    STATION, STATION_TIME, SPEED, START_X, START_Y, HEIGHT, HEAVE_AMPLITUDE, HEAVE_OMEGA,
+    HAS_DRIVE, SET_SPEED, BOLLARD_PULL, MASS, RESPONSE_TIME, LIMITED_TIME, EPISODE_GAP, PULL,
+) = range(16)  # fmt: skip
+VESSEL_COUNT = 16
 #: Indices of the ``checks`` vector: overturn angle [rad], runaway speed factor [-], tow
 #: speed [m/s], and 1.0 once the ride-out was reported.
 OVERTURN, RUNAWAY_FACTOR, TOW_SPEED, RIDDEN_OUT = range(4)
@@ -235,6 +243,22 @@ def co_simulated_steps(
             [vessel[START_X] + station, vessel[START_Y] + 0.0, vessel[HEIGHT]]
         )
         vessel_velocity = np.array([vessel[SPEED], 0.0, 0.0])
+        if vessel[HEAVE_AMPLITUDE] != 0.0:
+            rise, rate = regular_heave_law(vessel[HEAVE_AMPLITUDE], vessel[HEAVE_OMEGA], time)
+            vessel_position[2] += rise
+            vessel_velocity[2] += rate
+        # the line's pull on the vessel along its track (heading +x), as pull_at takes it
+        _, chord, tension, distance, _ = towline_at_bridle(
+            positions[0], rotations[0], velocities[0], kinematics[4][0], system[8][4],
+            vessel_position, vessel_velocity, line,
+        )  # fmt: skip
+        pull = 0.0
+        if tension > 0.0:
+            # the force on the vessel is -T d/|d|; its pull -(F . (1, 0)) is T d_x/|d|
+            pull = max(0.0, tension * chord[0] / distance)
+        limited = vessel[HAS_DRIVE] != 0.0 and pull >= vessel[BOLLARD_PULL]
+        if limited and time - vessel[LIMITED_TIME] > vessel[EPISODE_GAP]:
+            return taken, PYTHON_STATE, current, hinges, pins, elements  # an event
         powers = audit_powers(
             system, commands, line, kinematics, elements, vessel_position, vessel_velocity
         )
@@ -243,7 +267,6 @@ def co_simulated_steps(
             works[audit] += 0.5 * interval * (powers[audit] + last_powers[audit])
             last_powers[audit] = powers[audit]
         last_power_time[0] = time
-        vessel[STATION], vessel[STATION_TIME] = station, time
         if recorded:
             row_channels(
                 system, commands, line, kinematics, elements, hinges, pins,
@@ -251,12 +274,28 @@ def co_simulated_steps(
                 rows[row_count[0]],
             )  # fmt: skip
             row_count[0] += 1
+        # the vessel on to the coming step (VesselTowPoint.update): its speed from the pull
+        vessel[STATION], vessel[STATION_TIME], vessel[PULL] = station, time, pull
+        if vessel[HAS_DRIVE] != 0.0:
+            vessel[SPEED] = bollard_speed_law(
+                vessel[SPEED], pull, step, vessel[SET_SPEED], vessel[BOLLARD_PULL],
+                vessel[MASS], vessel[RESPONSE_TIME],
+            )  # fmt: skip
+            if limited:
+                vessel[LIMITED_TIME] = time
         vessel_states = np.empty((4, 3))
         vessel_states[0] = vessel_position
-        vessel_states[1] = vessel_velocity
+        vessel_states[1, 0], vessel_states[1, 1] = vessel[SPEED], 0.0
+        vessel_states[1, 2] = vessel_velocity[2]
         vessel_states[2, 0] = vessel[START_X] + (station + vessel[SPEED] * ((time + step) - time))
-        vessel_states[2, 1], vessel_states[2, 2] = vessel_position[1], vessel_position[2]
-        vessel_states[3] = vessel_velocity
+        vessel_states[2, 1], vessel_states[2, 2] = vessel_position[1], vessel[HEIGHT]
+        vessel_states[3, 0], vessel_states[3, 1], vessel_states[3, 2] = vessel[SPEED], 0.0, 0.0
+        if vessel[HEAVE_AMPLITUDE] != 0.0:
+            rise, rate = regular_heave_law(
+                vessel[HEAVE_AMPLITUDE], vessel[HEAVE_OMEGA], time + step
+            )
+            vessel_states[2, 2] += rise
+            vessel_states[3, 2] += rate
         inputs = (
             trench_columns,
             trench_count[0],
