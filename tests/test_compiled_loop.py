@@ -39,9 +39,12 @@ def _runs(scenario, monkeypatch):
 def _assert_same_to_round_off(python, fast):
     """Every recorded channel and coordinate within 1e-9 of its scale (largest magnitude).
 
-    Measured on flat sand (10 s) and sandwaves (20 s): all channels bitwise equal but the
-    towline work, 1.7e-16 of scale (the fast path sums the vessel's power over the axes
-    itself, numpy's dot in the Python path). The energies are compared on the scale of the
+    Measured on sandwaves (20 s, with and without a 1 m heave): every channel bitwise
+    equal but the tow forces and angles (2.0e-16 and 2.4e-16 of scale: the compiled row
+    takes the tension's norm and angle from the compiled towline law, the Python path from
+    numpy's) and the shoe pitch (2.6e-16: numpy's arctan2 against math.atan2), the towline
+    work included (the rows read the works the compiled audit integrated, bitwise as the
+    Python audit). The energies are compared on the scale of the
     towline work: the damping dissipation of a steady tow is round-off (1e-16 J), and the
     energy balance error a difference of works (it is 3e-12 of its own scale). The bar
     catches a trench station or an audit step missed (the trench's length; 1e-4 of scale
@@ -90,6 +93,60 @@ def test_sandwave_fast_path_equals_the_python_path_and_matches_exudyn(monkeypatc
     _assert_histories_agree({"exudyn": exudyn, "compiled": runs["fast"]})
 
 
+def test_heave_on_the_fast_path_equals_the_python_path(monkeypatch):
+    """A regular heave (1 m, 6 s) of the tow point, moved in compiled code with the law
+    the Python vessel calls (ploughsim.laws.vessel): the rows equal the Python path's to
+    round-off (measured: 2.4e-16 of scale at most, as without heave)."""
+    scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
+        {
+            "seabed.sandwaves": SANDWAVES,
+            "solver.duration": 20.0,
+            "vessel.heave_amplitude": "1 m",
+            "vessel.heave_period": "6 s",
+        }
+    )
+    runs = _runs(scenario, monkeypatch)
+    _assert_same_to_round_off(runs["python"], runs["fast"])
+    heave = runs["fast"].data.vessel_position.values[:, 2] - 65.0
+    assert heave.max() == pytest.approx(1.0, abs=1e-3)  # the heave is in the rows
+    assert_energy_balances(runs["fast"].data)
+
+
+def test_a_bollard_limited_vessel_on_the_fast_path_follows_the_python_path(monkeypatch):
+    """The vessel's bollard pull (1100 kN) below the sandwaves' peak tow force: it slows,
+    speeds up again and reaches the limit anew after 48 s (a second episode, an event the
+    fast path hands to Python). Same events at the same times; the channels within 1e-3
+    of their scale. Measured spread: 6e-5 of scale on the vessel speed and share speed,
+    1e-6 on the tow force and pull, 2e-7 on the positions. It is the model's own
+    sensitivity, not a difference of law: at the limit the pull equals the bollard pull
+    to round-off, so whether a step's speed is integrated exactly or explicitly
+    (ploughsim.vessel.bollard_pull) flips with the last bit of the tension, which the two
+    paths compute in different order (2e-16 apart, see above); each flip moves the speed
+    by about (h/tau)^2 (V0 - V). The bar still catches a wrong drive (the speed 10 %
+    below the set speed is 1e-1 of scale) or a pull taken a step late."""
+    scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
+        {
+            "seabed.sandwaves": SANDWAVES,
+            "solver.duration": 60.0,
+            "vessel.bollard_pull": "1100 kN",
+            "vessel.speed_response_time": "5 s",
+        }
+    )
+    runs = _runs(scenario, monkeypatch)
+    python, fast = runs["python"], runs["fast"]
+    assert fast.termination == python.termination == "completed"
+    events = [json.loads(run.data.attrs["events"]) for run in (python, fast)]
+    kinds_and_times = [[(e["kind"], e["time"]) for e in run] for run in events]
+    assert kinds_and_times[0] == kinds_and_times[1]
+    assert ("bollard_pull_limit", 48.0) in kinds_and_times[1]
+    speed = fast.data.vessel_speed.values
+    assert speed.min() < 0.97 * float(fast.data.vessel_set_speed[0])  # it does slow
+    for name in ("vessel_speed", "vessel_position", "vessel_pull", "tow_force", "speed",
+                 "position", "share_depth", "pitch", "energy_towline_work"):  # fmt: skip
+        x, y = python.data[name].values, fast.data[name].values
+        assert np.abs(x - y).max() <= 1e-3 * np.abs(x).max(), name
+
+
 def test_a_divergence_between_recorded_instants_stops_the_run_with_its_reason(monkeypatch):
     """The overturn limit lowered to between the pitches recorded at 2.0 and 2.1 s on the
     sandwaves: the run stops at a step between two rows (2.05 s), with the Python path's
@@ -119,7 +176,9 @@ def test_a_divergence_between_recorded_instants_stops_the_run_with_its_reason(mo
         ("examples/flat_sand.toml", {"towline.kind": "rigid"}, True),
         ("examples/flat_sand.toml", {"solver.engine": "exudyn"}, False),
         ("examples/route_following.toml", {}, False),  # a steering controller
-        ("examples/sea_state_tow.toml", {}, False),  # heave
+        ("examples/sea_state_tow.toml", {}, False),  # a motion series, a dynamic line
+        ("examples/flat_sand.toml", {"vessel.heave_amplitude": "1 m"}, True),
+        ("examples/flat_sand.toml", {"vessel.bollard_pull": "1000 kN"}, True),
     ],
 )
 def test_the_fast_path_takes_only_the_runs_it_covers(monkeypatch, deck, changes, applies):
