@@ -19,6 +19,11 @@ extrapolated to 10 km at the measured rate past the run start.
     NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/long_tow.py [--length 500] \\
         [--step 0.02] [--record-period 1] [--keep FOLDER]
 
+``--short`` instead times the fast path on benchmarks/compiled_engine_speed.py's 60 s
+sandwave case (20 ms) at record periods of 0.1 s and 1 s, two runs each, split into its
+compiled calls and the rest, against the engine's floor (the same steps in one compiled
+call with no co-simulation).
+
 The first use compiles the engine (about a minute); a short warm-up run does that before
 the timed run.
 """
@@ -64,13 +69,57 @@ def scenario(length: float, step: float, record_period: float):
     )
 
 
+def short_runs() -> None:
+    """The fast path's real-time factors on the 60 s sandwave case (see the docstring)."""
+    from compiled_engine_speed import CASES, Timings, compiled_floor
+
+    from ploughsim.engine.reduced.plough import ReducedPlough
+
+    print(load())
+    timings = Timings()
+    timings.install()  # times the compiled calls
+    engines = []
+    block = ReducedPlough.co_simulated_steps
+
+    def kept(engine, *arguments):
+        engines.append(engine)
+        return block(engine, *arguments)
+
+    ReducedPlough.co_simulated_steps = kept
+    deck, changes = CASES["sandwaves"]
+    case = ploughsim.load_scenario(ROOT / deck).with_changes(
+        {**changes, "solver.duration": "60 s", "solver.time_step": "0.02 s"}
+    )
+    case = case.with_changes({"solver.engine": "compiled"})
+    ploughsim.simulate(case.with_changes({"solver.duration": "1 s"}))  # compile or load
+    for period in (0.1, 1.0):
+        for _ in range(2):
+            timings.advance = 0.0
+            start = time.perf_counter()
+            ploughsim.simulate(case.with_changes({"output.record_period": f"{period} s"}))
+            wall = time.perf_counter() - start
+            print(
+                f"sandwaves 60 s, 20 ms, record period {period:g} s: fast path full run "
+                f"{wall:.3f} s {60 / wall:.0f}x, its compiled calls {timings.advance:.3f} s "
+                f"{60 / timings.advance:.0f}x, Python {100 * (1 - timings.advance / wall):.0f} %"
+            )
+    for _ in range(2):
+        floor = compiled_floor(engines[-1], 3000)
+        print(f"floor (3000 steps in one compiled call): {floor:.3f} s {60 / floor:.0f}x")
+    print(load())
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--length", type=float, default=ROUTE, help="tow length [m]")
     parser.add_argument("--step", type=float, default=0.02, help="time step [s]")
     parser.add_argument("--record-period", type=float, default=1.0, help="[s]")
     parser.add_argument("--keep", type=Path, default=None, help="folder for results.nc")
+    parser.add_argument("--short", action="store_true", help="the 60 s sandwave factors")
     arguments = parser.parse_args()
+    if arguments.short:
+        short_runs()
+        return
     print(load())
     case = scenario(arguments.length, arguments.step, arguments.record_period)
     duration = arguments.length / (SPEED / 3600.0)

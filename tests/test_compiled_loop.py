@@ -229,3 +229,30 @@ def test_events_and_engine_failures_between_rows_are_the_python_paths(
     assert [event["kind"] for event in events] == event_kinds
     assert fast.data.attrs["events"] == runs["python"].data.attrs["events"]
     _assert_same_to_round_off(runs["python"], fast)
+
+
+def test_the_rows_route_errors_are_the_routes_own():
+    """The compiled rows' cross-track offset and heading error against a polyline with a
+    corner and a reversal (Route.station_and_offset and wrap_angle, the Python path's):
+    points before the start, past the end, on both sides and near the corners, headings
+    beyond +-pi. Measured: offsets equal to 1e-15 m, heading errors bitwise; the bar
+    (1e-12 m, 1e-12 rad) catches a wrong segment (metres) or a sign."""
+    from ploughsim.control.route import Route, wrap_angle
+    from ploughsim.engine.reduced.row_channels import route_offset, wrapped_angle
+
+    route = Route(np.array([[0.0, 0.0], [100.0, 0.0], [150.0, 40.0], [120.0, 90.0]]))
+    starts, tangents, lengths = route.segments
+    generator = np.random.default_rng(13)
+    for x, y, heading in zip(
+        generator.uniform(-50.0, 200.0, 400),
+        generator.uniform(-60.0, 120.0, 400),
+        generator.uniform(-7.0, 7.0, 400),
+        strict=True,
+    ):
+        _, expected, path_heading, _ = route.station_and_offset(x, y)
+        offset, compiled_heading = route_offset(starts, tangents, lengths, x, y)
+        assert abs(offset - expected) <= 1e-12
+        assert compiled_heading == path_heading
+        assert abs(wrapped_angle(heading - path_heading) - wrap_angle(heading - path_heading)) <= (
+            1e-12
+        )

@@ -1,33 +1,40 @@
-"""The steps between two recorded instants in one compiled call, co-simulation included.
+"""The steps of a run in one compiled call, co-simulation and recorded rows included.
 
-For the common run (compiled laws, fixed cylinder commands, a vessel on a straight track
-at constant speed, no winch, a straight elastic or rigid line) the co-simulation between
-two recorded rows does only four things per step, and :func:`co_simulated_steps` does
-them here, in the order and with the arithmetic of the Python path
-(:mod:`ploughsim.cosimulation.step`, :mod:`ploughsim.cosimulation.recorder`):
+For the common run (compiled laws, fixed cylinder commands, a vessel on a straight track,
+with a regular heave or a bollard-pull limit or neither, no winch, a straight elastic or
+rigid line) the co-simulation does only these things per step, and
+:func:`co_simulated_steps` does them here, in the order and with the arithmetic of the
+Python path (:mod:`ploughsim.cosimulation.step`, :mod:`ploughsim.cosimulation.recorder`):
 
 1. the run checks of :mod:`ploughsim.cosimulation.divergence` on the state at
    :math:`t_k` (a non-finite position, :math:`|\\theta|` or :math:`|\\phi|` beyond the
    overturn angle, a tip speed above :math:`f V + 1` m/s) and the first ride-out (share
    depth :math:`\\le 0`);
-2. the cut trench profile extended by the share tip at :math:`t_k`
+2. the vessel tow point at :math:`t_k` (:class:`ploughsim.vessel.VesselTowPoint`):
+   station :math:`s = s_{k-1} + V (t_k - t_{k-1})`, position
+   :math:`(x_0 + s, y_0, z_0 + A \\sin\\omega t_k)`, velocity
+   :math:`(V, 0, A\\omega\\cos\\omega t_k)`, and the line's pull along the track;
+3. the cut trench profile extended by the share tip at :math:`t_k`
    (:meth:`ploughsim.model.trench.TrenchProfile.record`: a station only where the tip
    is ahead of the last, with the bed's cross slope :math:`\\partial h/\\partial y` there);
-3. the energy audit's works by the trapezoidal rule
+4. the energy audit's works by the trapezoidal rule
    (:class:`ploughsim.cosimulation.energy_audit.EnergyAudit`):
    :math:`W \\mathrel{+}= \\tfrac12 (t_k - t_{k-1}) (P_k + P_{k-1})` with
    :math:`P = (P_{line}, -P_{soil}, -P_{friction}, P_{damping})`, where for a straight
    elastic line :math:`P_{line} = \\mathbf F_{plough} \\cdot \\mathbf v_{vessel}` (the
    vessel's work on the line) and the damping power sums the shoe, stop, heel, cylinder
    (:math:`c\\,\\dot L^2`) and line (:math:`c\\,\\dot\\delta^2` when taut) dampers;
-4. the vessel tow point moved on its straight track: station
-   :math:`s \\mathrel{+}= V (t_k - t_{k-1})`, position :math:`(x_0 + s, y_0, z_0)`,
-   velocity :math:`(V, 0, 0)` (:class:`ploughsim.vessel.VesselTowPoint`);
+5. at every ``every``-th step (a recorded instant) the row of outputs
+   (:func:`ploughsim.engine.reduced.row_channels.row_channels`) into the next row of a
+   preallocated block;
+6. the vessel's speed for the coming step (:func:`ploughsim.laws.vessel.bollard_speed_law`
+   with a bollard-pull drive);
 
 then the engine step (:func:`ploughsim.engine.reduced.compiled_step.advance`). Anything
-that needs more than that (a check that fires, a ride-out event, a trench buffer that is
-full, a step that does not converge) stops the call, and Python takes that state through
-its own path, so events, messages and the kept row are Python's.
+that needs more than that (a check that fires, a ride-out event, a new bollard-pull
+episode, a trench buffer that is full, a step that does not converge) stops the call, and
+Python takes that state through its own path, so events, messages and the kept row are
+Python's; a full block of rows stops it too (Python stores the block and calls again).
 
 The limits of the checks are passed in (the co-simulation owns them); the engine cannot
 import them (:mod:`ploughsim.layers`).
