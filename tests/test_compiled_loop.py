@@ -235,7 +235,7 @@ def test_the_rows_route_errors_are_the_routes_own():
     """The compiled rows' cross-track offset and heading error against a polyline with a
     corner and a reversal (Route.station_and_offset and wrap_angle, the Python path's):
     points before the start, past the end, on both sides and near the corners, headings
-    beyond +-pi. Measured: offsets equal to 1e-15 m, heading errors bitwise; the bar
+    beyond +-pi. Measured: offsets and heading errors bitwise equal (400 points); the bar
     (1e-12 m, 1e-12 rad) catches a wrong segment (metres) or a sign."""
     from ploughsim.control.route import Route, wrap_angle
     from ploughsim.engine.reduced.row_channels import route_offset, wrapped_angle

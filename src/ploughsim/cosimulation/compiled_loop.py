@@ -15,9 +15,9 @@ go into a preallocated block that is handed to the run's stream when full
 where something happens: a check that fires, the ride-out event, a full trench buffer, a
 step that does not converge.
 
-What differs from the Python path: a stop request (Ctrl-C) is polled once a block of
-rows (`BLOCK_ROWS`), and a run interrupted there keeps no row between two recorded
-instants.
+What differs from the Python path: a stop request (Ctrl-C) is polled once a compiled call
+(`CALL_STEPS` steps at most, or a block of `BLOCK_ROWS` rows), and a run interrupted there
+keeps no row between two recorded instants.
 """
 
 from __future__ import annotations
@@ -37,9 +37,12 @@ from ploughsim.engine.reduced.plough import non_convergence
 
 #: False runs every step's co-simulation in Python (the reference the tests compare with).
 ENABLED = True
-#: Rows written in compiled code before they go to the stream (and a stop request and
-#: the progress bar are seen): 200 rows, 200 s of a run at a 1 s record period.
+#: Rows written in compiled code before they go to the stream: 200 rows, 200 s of a run
+#: at a 1 s record period.
 BLOCK_ROWS = 200
+#: Most steps in one compiled call, so that a stop request and the progress bar are seen
+#: every second or so of wall time whatever the record period (200 s at a 20 ms step).
+CALL_STEPS = 10_000
 
 
 def compiled_loop_applies(engine, step: CoSimulationStep) -> bool:
@@ -150,7 +153,7 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
         checks[-1] = 1.0 if step.ridden_out else 0.0
         taken, ending = engine.co_simulated_steps(
             index,
-            steps - index,
+            min(steps - index, CALL_STEPS),
             (
                 trench_count,
                 vessel_state,
