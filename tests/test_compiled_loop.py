@@ -19,6 +19,7 @@ from test_dynamics import assert_energy_balances
 import ploughsim
 import ploughsim.cosimulation.compiled_loop as compiled_loop
 import ploughsim.cosimulation.divergence as divergence
+from ploughsim.interruption import StopRequest
 
 
 @pytest.fixture(autouse=True)
@@ -256,3 +257,33 @@ def test_the_rows_route_errors_are_the_routes_own():
         assert abs(wrapped_angle(heading - path_heading) - wrap_angle(heading - path_heading)) <= (
             1e-12
         )
+
+
+class _StopAfter(StopRequest):
+    """A stop request that is set once it has been polled ``polls`` times."""
+
+    def __init__(self, polls: int):
+        super().__init__()
+        self.polls = polls
+
+    @property
+    def requested(self) -> bool:
+        self.polls -= 1
+        return self.polls < 0
+
+
+def test_a_stop_request_on_the_fast_path_ends_the_run_with_the_rows_so_far(monkeypatch):
+    """Polled before every compiled call (a block of 200 rows here, 20 s at a 0.1 s
+    record period): the run ends as interrupted after the third call, with every row
+    computed until then equal to the uninterrupted run's."""
+    monkeypatch.setattr(compiled_loop, "ENABLED", True)
+    scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
+        {"seabed.sandwaves": SANDWAVES, "solver.duration": 100.0, "solver.engine": "compiled"}
+    )
+    whole = ploughsim.simulate(scenario).data
+    stopped = ploughsim.simulate(scenario, stop=_StopAfter(4))
+    assert stopped.termination == "interrupted"
+    rows = stopped.data.sizes["time"]
+    assert 1 + 2 * 200 <= rows < whole.sizes["time"]
+    for name in ("time", "position", "tow_force", "energy_towline_work"):
+        np.testing.assert_array_equal(stopped.data[name].values, whole[name].values[:rows])
