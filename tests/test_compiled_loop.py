@@ -19,6 +19,7 @@ from test_dynamics import assert_energy_balances
 import ploughsim
 import ploughsim.cosimulation.compiled_loop as compiled_loop
 import ploughsim.cosimulation.divergence as divergence
+from ploughsim.interruption import StopRequest
 
 
 @pytest.fixture(autouse=True)
@@ -39,9 +40,12 @@ def _runs(scenario, monkeypatch):
 def _assert_same_to_round_off(python, fast):
     """Every recorded channel and coordinate within 1e-9 of its scale (largest magnitude).
 
-    Measured on flat sand (10 s) and sandwaves (20 s): all channels bitwise equal but the
-    towline work, 1.7e-16 of scale (the fast path sums the vessel's power over the axes
-    itself, numpy's dot in the Python path). The energies are compared on the scale of the
+    Measured on sandwaves (20 s, with and without a 1 m heave): every channel bitwise
+    equal but the tow forces and angles (2.0e-16 and 2.4e-16 of scale: the compiled row
+    takes the tension's norm and angle from the compiled towline law, the Python path from
+    numpy's) and the shoe pitch (2.6e-16: numpy's arctan2 against math.atan2), the towline
+    work included (the rows read the works the compiled audit integrated, bitwise as the
+    Python audit). The energies are compared on the scale of the
     towline work: the damping dissipation of a steady tow is round-off (1e-16 J), and the
     energy balance error a difference of works (it is 3e-12 of its own scale). The bar
     catches a trench station or an audit step missed (the trench's length; 1e-4 of scale
@@ -90,6 +94,60 @@ def test_sandwave_fast_path_equals_the_python_path_and_matches_exudyn(monkeypatc
     _assert_histories_agree({"exudyn": exudyn, "compiled": runs["fast"]})
 
 
+def test_heave_on_the_fast_path_equals_the_python_path(monkeypatch):
+    """A regular heave (1 m, 6 s) of the tow point, moved in compiled code with the law
+    the Python vessel calls (ploughsim.laws.vessel): the rows equal the Python path's to
+    round-off (measured: 2.4e-16 of scale at most, as without heave)."""
+    scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
+        {
+            "seabed.sandwaves": SANDWAVES,
+            "solver.duration": 20.0,
+            "vessel.heave_amplitude": "1 m",
+            "vessel.heave_period": "6 s",
+        }
+    )
+    runs = _runs(scenario, monkeypatch)
+    _assert_same_to_round_off(runs["python"], runs["fast"])
+    heave = runs["fast"].data.vessel_position.values[:, 2] - 65.0
+    assert heave.max() == pytest.approx(1.0, abs=1e-3)  # the heave is in the rows
+    assert_energy_balances(runs["fast"].data)
+
+
+def test_a_bollard_limited_vessel_on_the_fast_path_follows_the_python_path(monkeypatch):
+    """The vessel's bollard pull (1100 kN) below the sandwaves' peak tow force: it slows,
+    speeds up again and reaches the limit anew after 48 s (a second episode, an event the
+    fast path hands to Python). Same events at the same times; the channels within 1e-3
+    of their scale. Measured spread: 6e-5 of scale on the vessel speed and share speed,
+    1e-6 on the tow force and pull, 2e-7 on the positions. It is the model's own
+    sensitivity, not a difference of law: at the limit the pull equals the bollard pull
+    to round-off, so whether a step's speed is integrated exactly or explicitly
+    (ploughsim.vessel.bollard_pull) flips with the last bit of the tension, which the two
+    paths compute in different order (2e-16 apart, see above); each flip moves the speed
+    by about (h/tau)^2 (V0 - V). The bar still catches a wrong drive (the speed 10 %
+    below the set speed is 1e-1 of scale) or a pull taken a step late."""
+    scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
+        {
+            "seabed.sandwaves": SANDWAVES,
+            "solver.duration": 60.0,
+            "vessel.bollard_pull": "1100 kN",
+            "vessel.speed_response_time": "5 s",
+        }
+    )
+    runs = _runs(scenario, monkeypatch)
+    python, fast = runs["python"], runs["fast"]
+    assert fast.termination == python.termination == "completed"
+    events = [json.loads(run.data.attrs["events"]) for run in (python, fast)]
+    kinds_and_times = [[(e["kind"], e["time"]) for e in run] for run in events]
+    assert kinds_and_times[0] == kinds_and_times[1]
+    assert ("bollard_pull_limit", 48.0) in kinds_and_times[1]
+    speed = fast.data.vessel_speed.values
+    assert speed.min() < 0.97 * float(fast.data.vessel_set_speed[0])  # it does slow
+    for name in ("vessel_speed", "vessel_position", "vessel_pull", "tow_force", "speed",
+                 "position", "share_depth", "pitch", "energy_towline_work"):  # fmt: skip
+        x, y = python.data[name].values, fast.data[name].values
+        assert np.abs(x - y).max() <= 1e-3 * np.abs(x).max(), name
+
+
 def test_a_divergence_between_recorded_instants_stops_the_run_with_its_reason(monkeypatch):
     """The overturn limit lowered to between the pitches recorded at 2.0 and 2.1 s on the
     sandwaves: the run stops at a step between two rows (2.05 s), with the Python path's
@@ -119,7 +177,9 @@ def test_a_divergence_between_recorded_instants_stops_the_run_with_its_reason(mo
         ("examples/flat_sand.toml", {"towline.kind": "rigid"}, True),
         ("examples/flat_sand.toml", {"solver.engine": "exudyn"}, False),
         ("examples/route_following.toml", {}, False),  # a steering controller
-        ("examples/sea_state_tow.toml", {}, False),  # heave
+        ("examples/sea_state_tow.toml", {}, False),  # a motion series, a dynamic line
+        ("examples/flat_sand.toml", {"vessel.heave_amplitude": "1 m"}, True),
+        ("examples/flat_sand.toml", {"vessel.bollard_pull": "1000 kN"}, True),
     ],
 )
 def test_the_fast_path_takes_only_the_runs_it_covers(monkeypatch, deck, changes, applies):
@@ -170,3 +230,60 @@ def test_events_and_engine_failures_between_rows_are_the_python_paths(
     assert [event["kind"] for event in events] == event_kinds
     assert fast.data.attrs["events"] == runs["python"].data.attrs["events"]
     _assert_same_to_round_off(runs["python"], fast)
+
+
+def test_the_rows_route_errors_are_the_routes_own():
+    """The compiled rows' cross-track offset and heading error against a polyline with a
+    corner and a reversal (Route.station_and_offset and wrap_angle, the Python path's):
+    points before the start, past the end, on both sides and near the corners, headings
+    beyond +-pi. Measured: offsets and heading errors bitwise equal (400 points); the bar
+    (1e-12 m, 1e-12 rad) catches a wrong segment (metres) or a sign."""
+    from ploughsim.control.route import Route, wrap_angle
+    from ploughsim.engine.reduced.row_channels import route_offset, wrapped_angle
+
+    route = Route(np.array([[0.0, 0.0], [100.0, 0.0], [150.0, 40.0], [120.0, 90.0]]))
+    starts, tangents, lengths = route.segments
+    generator = np.random.default_rng(13)
+    for x, y, heading in zip(
+        generator.uniform(-50.0, 200.0, 400),
+        generator.uniform(-60.0, 120.0, 400),
+        generator.uniform(-7.0, 7.0, 400),
+        strict=True,
+    ):
+        _, expected, path_heading, _ = route.station_and_offset(x, y)
+        offset, compiled_heading = route_offset(starts, tangents, lengths, x, y)
+        assert abs(offset - expected) <= 1e-12
+        assert compiled_heading == path_heading
+        assert abs(wrapped_angle(heading - path_heading) - wrap_angle(heading - path_heading)) <= (
+            1e-12
+        )
+
+
+class _StopAfter(StopRequest):
+    """A stop request that is set once it has been polled ``polls`` times."""
+
+    def __init__(self, polls: int):
+        super().__init__()
+        self.polls = polls
+
+    @property
+    def requested(self) -> bool:
+        self.polls -= 1
+        return self.polls < 0
+
+
+def test_a_stop_request_on_the_fast_path_ends_the_run_with_the_rows_so_far(monkeypatch):
+    """Polled before every compiled call (a block of 200 rows here, 20 s at a 0.1 s
+    record period): the run ends as interrupted after the third call, with every row
+    computed until then equal to the uninterrupted run's."""
+    monkeypatch.setattr(compiled_loop, "ENABLED", True)
+    scenario = ploughsim.load_scenario("examples/sandwaves.toml").with_changes(
+        {"seabed.sandwaves": SANDWAVES, "solver.duration": 100.0, "solver.engine": "compiled"}
+    )
+    whole = ploughsim.simulate(scenario).data
+    stopped = ploughsim.simulate(scenario, stop=_StopAfter(4))
+    assert stopped.termination == "interrupted"
+    rows = stopped.data.sizes["time"]
+    assert 1 + 2 * 200 <= rows < whole.sizes["time"]
+    for name in ("time", "position", "tow_force", "energy_towline_work"):
+        np.testing.assert_array_equal(stopped.data[name].values, whole[name].values[:rows])

@@ -189,6 +189,30 @@ class CoSimulationStep:
         """Whether the share tip has left the soil during the run (reported once)."""
         return self._ridden_out
 
+    @property
+    def pull_limited_time(self) -> float:
+        """Time of the last step at the bollard pull [s] (-inf before any)."""
+        return self._pull_limited
+
+    @pull_limited_time.setter
+    def pull_limited_time(self, time: float) -> None:
+        self._pull_limited = float(time)
+
+    @property
+    def start_x(self) -> float | None:
+        """World x of the share tip at the first row, where ``distance`` starts [m]."""
+        return self._start_x
+
+    @property
+    def touchdown_distance(self) -> float:
+        """Bridle to touchdown distance held from the last row that had one [m]."""
+        return self._touchdown
+
+    @property
+    def towline_length(self) -> float:
+        """The unstretched towline length the rows report [m]."""
+        return self._towline_length()
+
     def _towline_length(self) -> float:
         length = getattr(self.model.towline, "unstretched_length", None)  # a table has none
         return float(length if length is not None else self.settings.towline_length)

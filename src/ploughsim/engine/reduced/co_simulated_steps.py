@@ -1,33 +1,40 @@
-"""The steps between two recorded instants in one compiled call, co-simulation included.
+"""The steps of a run in one compiled call, co-simulation and recorded rows included.
 
-For the common run (compiled laws, fixed cylinder commands, a vessel on a straight track
-at constant speed, no winch, a straight elastic or rigid line) the co-simulation between
-two recorded rows does only four things per step, and :func:`co_simulated_steps` does
-them here, in the order and with the arithmetic of the Python path
-(:mod:`ploughsim.cosimulation.step`, :mod:`ploughsim.cosimulation.recorder`):
+For the common run (compiled laws, fixed cylinder commands, a vessel on a straight track,
+with a regular heave or a bollard-pull limit or neither, no winch, a straight elastic or
+rigid line) the co-simulation does only these things per step, and
+:func:`co_simulated_steps` does them here, in the order and with the arithmetic of the
+Python path (:mod:`ploughsim.cosimulation.step`, :mod:`ploughsim.cosimulation.recorder`):
 
 1. the run checks of :mod:`ploughsim.cosimulation.divergence` on the state at
    :math:`t_k` (a non-finite position, :math:`|\\theta|` or :math:`|\\phi|` beyond the
    overturn angle, a tip speed above :math:`f V + 1` m/s) and the first ride-out (share
    depth :math:`\\le 0`);
-2. the cut trench profile extended by the share tip at :math:`t_k`
+2. the vessel tow point at :math:`t_k` (:class:`ploughsim.vessel.VesselTowPoint`):
+   station :math:`s = s_{k-1} + V (t_k - t_{k-1})`, position
+   :math:`(x_0 + s, y_0, z_0 + A \\sin\\omega t_k)`, velocity
+   :math:`(V, 0, A\\omega\\cos\\omega t_k)`, and the line's pull along the track;
+3. the cut trench profile extended by the share tip at :math:`t_k`
    (:meth:`ploughsim.model.trench.TrenchProfile.record`: a station only where the tip
    is ahead of the last, with the bed's cross slope :math:`\\partial h/\\partial y` there);
-3. the energy audit's works by the trapezoidal rule
+4. the energy audit's works by the trapezoidal rule
    (:class:`ploughsim.cosimulation.energy_audit.EnergyAudit`):
    :math:`W \\mathrel{+}= \\tfrac12 (t_k - t_{k-1}) (P_k + P_{k-1})` with
    :math:`P = (P_{line}, -P_{soil}, -P_{friction}, P_{damping})`, where for a straight
    elastic line :math:`P_{line} = \\mathbf F_{plough} \\cdot \\mathbf v_{vessel}` (the
    vessel's work on the line) and the damping power sums the shoe, stop, heel, cylinder
    (:math:`c\\,\\dot L^2`) and line (:math:`c\\,\\dot\\delta^2` when taut) dampers;
-4. the vessel tow point moved on its straight track: station
-   :math:`s \\mathrel{+}= V (t_k - t_{k-1})`, position :math:`(x_0 + s, y_0, z_0)`,
-   velocity :math:`(V, 0, 0)` (:class:`ploughsim.vessel.VesselTowPoint`);
+5. at every ``every``-th step (a recorded instant) the row of outputs
+   (:func:`ploughsim.engine.reduced.row_channels.row_channels`) into the next row of a
+   preallocated block;
+6. the vessel's speed for the coming step (:func:`ploughsim.laws.vessel.bollard_speed_law`
+   with a bollard-pull drive);
 
 then the engine step (:func:`ploughsim.engine.reduced.compiled_step.advance`). Anything
-that needs more than that (a check that fires, a ride-out event, a trench buffer that is
-full, a step that does not converge) stops the call, and Python takes that state through
-its own path, so events, messages and the kept row are Python's.
+that needs more than that (a check that fires, a ride-out event, a new bollard-pull
+episode, a trench buffer that is full, a step that does not converge) stops the call, and
+Python takes that state through its own path, so events, messages and the kept row are
+Python's; a full block of rows stops it too (Python stores the block and calls again).
 
 The limits of the checks are passed in (the co-simulation owns them); the engine cannot
 import them (:mod:`ploughsim.layers`).
@@ -48,23 +55,27 @@ from ploughsim.engine.reduced.plough_loads import (
     LINE_DAMPING,
     SHARE_ROW,
     STEERING_DAMPING,
-    STOP_DAMPING,
-    STOP_MAXIMUM,
-    STOP_MINIMUM,
-    STOP_STIFFNESS,
-    apply_cylinders,
     towline_at_bridle,
 )
-from ploughsim.laws.stops import pitch_stop_law
+from ploughsim.engine.reduced.row_channels import cylinder_outputs, row_channels, shoe_stop
 from ploughsim.laws.terrain import terrain_point
+from ploughsim.laws.vessel import bollard_speed_law, regular_heave_law
 
 #: How :func:`co_simulated_steps` ended: all steps taken; stopped before the state it
-#: returns (Python takes that state through its own path); or that state's co-simulation
-#: done but its step did not converge.
-DONE, PYTHON_STATE, STEP_FAILED = 0, 1, 2
+#: returns (Python takes that state through its own path); that state's co-simulation
+#: done but its step did not converge; or stopped before a recorded instant with the
+#: block of rows full (Python stores it and calls again).
+DONE, PYTHON_STATE, STEP_FAILED, ROWS_FULL = 0, 1, 2, 3
 #: Indices of the ``vessel`` vector: station [m], time of the station [s], speed [m/s],
-#: the track's start x and y and its height [m].
-STATION, STATION_TIME, SPEED, START_X, START_Y, HEIGHT = range(6)
+#: the track's start x and y and its height [m]; the regular heave's amplitude [m] (0:
+#: none) and angular frequency [rad/s]; 1.0 with a bollard-pull drive, its set speed
+#: [m/s], bollard pull [N], mass [kg] and response time [s], the time of the last step at
+#: the bollard pull [s] and the gap that makes a new episode of it [s]; the pull [N].
+(
+    STATION, STATION_TIME, SPEED, START_X, START_Y, HEIGHT, HEAVE_AMPLITUDE, HEAVE_OMEGA,
+    HAS_DRIVE, SET_SPEED, BOLLARD_PULL, MASS, RESPONSE_TIME, LIMITED_TIME, EPISODE_GAP, PULL,
+) = range(16)  # fmt: skip
+VESSEL_COUNT = 16
 #: Indices of the ``checks`` vector: overturn angle [rad], runaway speed factor [-], tow
 #: speed [m/s], and 1.0 once the ride-out was reported.
 OVERTURN, RUNAWAY_FACTOR, TOW_SPEED, RIDDEN_OUT = range(4)
@@ -88,46 +99,20 @@ def audit_powers(system, commands, line, kinematics, elements, vessel_position, 
     friction = 0.0
     damping = 0.0
     for side in range(2):
-        arm, shoe = 2 + side, 4 + side
         friction += elements[side, _FRICTION_POWER]
         damping += elements[side, _DAMPING_POWER]
         if laws[HAS_STOPS] != 0.0:
-            sine = cosine = 0.0
-            for row in range(3):
-                sine += rotations[arm, row, 0] * rotations[shoe, row, 2]
-                cosine += rotations[arm, row, 0] * rotations[shoe, row, 0]
-            rate = 0.0
-            for axis in range(3):
-                rate += (angular_velocities[shoe, axis] - angular_velocities[arm, axis]) * (
-                    rotations[arm, axis, 1]
-                )
-            damping += pitch_stop_law(
-                math.atan2(sine, cosine),
-                rate,
-                laws[STOP_MINIMUM],
-                laws[STOP_MAXIMUM],
-                laws[STOP_STIFFNESS],
-                laws[STOP_DAMPING],
-            )[2]
+            damping += shoe_stop(rotations, angular_velocities, side, laws)[3]
     friction += elements[2, _FRICTION_POWER]
     damping += elements[2, _DAMPING_POWER]
     soil = elements[SHARE_ROW, 13]
-    # the cylinders' rates; their forces go to scratch arrays (only the power is wanted)
-    rates = apply_cylinders(
-        positions,
-        rotations,
-        velocities,
-        angular_velocities,
-        arrays,
-        laws,
-        commands,
-        np.zeros((6, 3)),
-        np.zeros((6, 3)),
+    cylinders = cylinder_outputs(
+        positions, rotations, velocities, angular_velocities, arrays, laws, commands
     )
     for side in range(2):
-        damping += laws[DEPTH_DAMPING] * rates[side] ** 2
+        damping += laws[DEPTH_DAMPING] * cylinders[side, 2] ** 2
     for side in range(2):
-        damping += laws[STEERING_DAMPING] * rates[2 + side] ** 2
+        damping += laws[STEERING_DAMPING] * cylinders[2 + side, 2] ** 2
     _, chord, tension, distance, stretch_rate = towline_at_bridle(
         positions[0], rotations[0], velocities[0], angular_velocities[0], arrays[4],
         vessel_position, vessel_velocity, line,
@@ -172,6 +157,7 @@ def co_simulated_steps(
     line,
     state,
     elements,
+    reactions,
     first_index,
     step,
     count,
@@ -185,8 +171,14 @@ def co_simulated_steps(
     last_powers,
     last_power_time,
     checks,
+    rows,
+    row_count,
+    every,
+    held,
+    route,
 ):
-    """Co-simulate and take up to ``count`` steps from the state at ``first_index * step``.
+    """Co-simulate and take up to ``count`` steps from the state at ``first_index * step``,
+    writing the row of every recorded instant (every ``every`` steps) into ``rows``.
 
     Parameters
     ----------
@@ -197,8 +189,9 @@ def co_simulated_steps(
         ``trench_count[0]`` (updated here) and its slope behind the start [-].
     commands, line
         Depth and steering cylinder commands [m]; the line (``LINE_*``), held fixed.
-    state, elements
-        The current state (4, 11) and the load kernel's outputs at it.
+    state, elements, reactions
+        The current state (4, 11), the load kernel's outputs at it and its joint reactions
+        (hinge and pin forces, (2, 2, 3), world axes [N]).
     first_index, step, count
         The current step's index, the step [s] and the most steps to take.
     coefficients, tolerance, matrix, matrix_step, work
@@ -210,22 +203,33 @@ def co_simulated_steps(
         updated here.
     checks
         The run checks' limits (``OVERTURN``... indices).
+    rows, row_count, every
+        The block of recorded rows (n, :data:`~ploughsim.engine.reduced.row_channels.
+        ROW_WIDTH`), filled to ``row_count[0]`` (updated here), and the steps between
+        two recorded instants.
+    held, route
+        As for :func:`~ploughsim.engine.reduced.row_channels.row_channels`.
 
     Returns
     -------
     tuple
-        (steps taken, how it ended (``DONE``, ``PYTHON_STATE``, ``STEP_FAILED``), state,
-        hinge forces, pin forces, elements), the last three of the last accepted step.
+        (steps taken, how it ended (``DONE``, ``PYTHON_STATE``, ``ROWS_FULL``,
+        ``STEP_FAILED``), state, hinge forces, pin forces, elements), the last three of
+        the last accepted step.
     """
     ancestors, pivot, hinges_local, pins_local = system[0], system[1], system[2], system[3]
     terrain = system[10]
     x_column, z_column, y_column, cross_column = trench_columns
     capacity = x_column.shape[0]
-    hinges = np.zeros((2, 3))
-    pins = np.zeros((2, 3))
+    hinges = reactions[0].copy()
+    pins = reactions[1].copy()
     current = state
     for taken in range(count):
-        time = (first_index + taken) * step
+        index = first_index + taken
+        time = index * step
+        recorded = index % every == 0
+        if recorded and row_count[0] == rows.shape[0]:  # Python stores the block
+            return taken, ROWS_FULL, current, hinges, pins, elements
         kinematics = tree_kinematics(
             current[0], current[1], ancestors, pivot, hinges_local, pins_local
         )
@@ -246,21 +250,59 @@ def co_simulated_steps(
             [vessel[START_X] + station, vessel[START_Y] + 0.0, vessel[HEIGHT]]
         )
         vessel_velocity = np.array([vessel[SPEED], 0.0, 0.0])
+        if vessel[HEAVE_AMPLITUDE] != 0.0:
+            rise, rate = regular_heave_law(vessel[HEAVE_AMPLITUDE], vessel[HEAVE_OMEGA], time)
+            vessel_position[2] += rise
+            vessel_velocity[2] += rate
+        # the line's pull on the vessel along its track (heading +x), as pull_at takes it
+        _, chord, tension, distance, _ = towline_at_bridle(
+            positions[0], rotations[0], velocities[0], kinematics[4][0], system[8][4],
+            vessel_position, vessel_velocity, line,
+        )  # fmt: skip
+        pull = 0.0
+        if tension > 0.0:
+            # the force on the vessel is -T d/|d|; its pull -(F . (1, 0)) is T d_x/|d|
+            pull = max(0.0, tension * chord[0] / distance)
+        limited = vessel[HAS_DRIVE] != 0.0 and pull >= vessel[BOLLARD_PULL]
+        if limited and time - vessel[LIMITED_TIME] > vessel[EPISODE_GAP]:
+            return taken, PYTHON_STATE, current, hinges, pins, elements  # an event
         powers = audit_powers(
             system, commands, line, kinematics, elements, vessel_position, vessel_velocity
         )
         interval = time - last_power_time[0]
-        for index in range(4):
-            works[index] += 0.5 * interval * (powers[index] + last_powers[index])
-            last_powers[index] = powers[index]
+        for audit in range(4):
+            works[audit] += 0.5 * interval * (powers[audit] + last_powers[audit])
+            last_powers[audit] = powers[audit]
         last_power_time[0] = time
-        vessel[STATION], vessel[STATION_TIME] = station, time
+        if recorded:
+            row_channels(
+                system, commands, line, kinematics, elements, hinges, pins,
+                vessel_position, vessel_velocity, time, works, held, route,
+                rows[row_count[0]],
+            )  # fmt: skip
+            row_count[0] += 1
+        # the vessel on to the coming step (VesselTowPoint.update): its speed from the pull
+        vessel[STATION], vessel[STATION_TIME], vessel[PULL] = station, time, pull
+        if vessel[HAS_DRIVE] != 0.0:
+            vessel[SPEED] = bollard_speed_law(
+                vessel[SPEED], pull, step, vessel[SET_SPEED], vessel[BOLLARD_PULL],
+                vessel[MASS], vessel[RESPONSE_TIME],
+            )  # fmt: skip
+            if limited:
+                vessel[LIMITED_TIME] = time
         vessel_states = np.empty((4, 3))
         vessel_states[0] = vessel_position
-        vessel_states[1] = vessel_velocity
+        vessel_states[1, 0], vessel_states[1, 1] = vessel[SPEED], 0.0
+        vessel_states[1, 2] = vessel_velocity[2]
         vessel_states[2, 0] = vessel[START_X] + (station + vessel[SPEED] * ((time + step) - time))
-        vessel_states[2, 1], vessel_states[2, 2] = vessel_position[1], vessel_position[2]
-        vessel_states[3] = vessel_velocity
+        vessel_states[2, 1], vessel_states[2, 2] = vessel_position[1], vessel[HEIGHT]
+        vessel_states[3, 0], vessel_states[3, 1], vessel_states[3, 2] = vessel[SPEED], 0.0, 0.0
+        if vessel[HEAVE_AMPLITUDE] != 0.0:
+            rise, rate = regular_heave_law(
+                vessel[HEAVE_AMPLITUDE], vessel[HEAVE_OMEGA], time + step
+            )
+            vessel_states[2, 2] += rise
+            vessel_states[3, 2] += rate
         inputs = (
             trench_columns,
             trench_count[0],
@@ -283,6 +325,8 @@ def co_simulated_steps(
             work,
         )
         if not converged:
+            if recorded:  # Python records this state again, its row included
+                row_count[0] -= 1
             return taken, STEP_FAILED, current, hinges, pins, elements
         current, hinges, pins, elements = advanced, new_hinges, new_pins, new_elements
     return count, DONE, current, hinges, pins, elements
