@@ -14,6 +14,12 @@ at most 1e-8 for every other case. What a real change moves: a 1e-5 relative cha
 the skid friction coefficient moves each case by 3.5e-5 to 7e-5. So the tolerance is
 1e-5 for the heave case (4.5x its spread, 7x below the friction change) and 1e-6 for the
 others (100x their spread, 35x below it): the friction change is caught in every case.
+
+On 2026-12-24 another machine (AMD EPYC, AVX-512, the same pinned wheels) moved the heave
+case by 1.7e-5 at 1 N (0.73 N of a 44 kN joint force, within the Newton tolerance): the
+spread above had missed what another CPU's own code paths do. The heave case now runs
+Newton to 0.01 N (history rewritten): spread 1.4e-6 (OpenBLAS Prescott; the numpy
+variants 1e-16), the friction change 7.1e-5, so 1e-5 keeps 7x either way.
 """
 
 from __future__ import annotations

@@ -21,16 +21,18 @@ PERIOD = 0.5
 #: Canonical runs: name -> (deck, changes).
 CASES: dict[str, tuple[str, dict]] = {
     "onshore_field_trial": ("examples/onshore_field_trial.toml", {"solver.duration": 10.0}),
-    # Newton to 1 N, not the default 100 N: under heave the number of Newton iterations a
-    # step takes flips with round-off, and at 100 N that alone moved this history by 1.1e-3
-    # between OpenBLAS kernels (tests/regression/spread.py); at 1 N, by 2.2e-6.
+    # Newton to 0.01 N, not the default 100 N: under heave the number of Newton iterations
+    # a step takes flips with round-off, and at 100 N that alone moved this history by
+    # 1.1e-3 between OpenBLAS kernels (tests/regression/spread.py); at 1 N by 2.2e-6 there,
+    # but by 1.7e-5 on another machine (AMD EPYC, 2026-12-24: the same wheels, a 0.73 N
+    # move of the joint force within the 1 N tolerance); at 0.01 N by 1.4e-6 at most.
     "flat_sand_heave": (
         "examples/flat_sand.toml",
         {
             "solver.duration": 10.0,
             "vessel.heave_amplitude": "1 m",
             "vessel.heave_period": "6 s",
-            "solver.newton_absolute_tolerance": 1.0,
+            "solver.newton_absolute_tolerance": 0.01,
         },
     ),
     "sandwaves": ("examples/sandwaves.toml", {"solver.duration": 10.0}),
@@ -139,5 +141,8 @@ def differences(stored: dict, computed: dict, relative: float) -> list[str]:
 
 
 if __name__ == "__main__":
-    for case in CASES:
+    import sys
+
+    # all cases, or those named: python -m tests.regression.histories [CASE ...]
+    for case in sys.argv[1:] or CASES:
         print(f"{case}: written {write(case, run(case))}")
