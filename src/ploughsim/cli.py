@@ -215,13 +215,16 @@ def _check(arguments) -> int:
     from ploughsim.depth_range import steady_failure_message
     from ploughsim.model.slope_check import slope_warnings
     from ploughsim.preconditions import CheckTimeout, check_run_preconditions, time_limit
+    from ploughsim.route_assessment.cli import check_route
     from ploughsim.steady import SteadyStateError
 
-    # the same validations as run before its first step, so that valid means runnable
+    # the same validations as run before its first step (and, for a deck with a route to
+    # assess, as route before its first solve), so that valid means runnable
     try:
         with time_limit(CHECK_TIME_LIMIT):
             scenario = load_scenario(arguments.deck)
             warnings = check_run_preconditions(scenario)
+            warnings += check_route(scenario)
     except DeckError as error:
         print(error, file=sys.stderr)
         return EXIT_DECK_ERROR

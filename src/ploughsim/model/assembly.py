@@ -113,13 +113,38 @@ class PloughModel:
         return tuple(steering_cylinder_length(self.geometry, s, angle) for s in range(2))  # type: ignore[return-value]
 
 
+#: linkage_depth_range's answers by the values it reads (a scan of 2401 arm poses, some
+#: 20 ms; building a model asks twice, and the route assessment builds one per node).
+_LINKAGE_RANGES: dict[bytes, tuple[float, float]] = {}
+
+
 def linkage_depth_range(geometry: MechanismGeometry, skids: SkidSettings) -> tuple[float, float]:
     """Share depths the skid linkage can set on a rigid level bed, (shallowest, deepest) [m].
 
     Arm poses with the depth cylinder within its stroke and the shoe below its hinge, at
     zero pitch and steering. An outer bound: whether a depth in it can be towed is the
-    steady solve's to say (:mod:`ploughsim.depth_range`).
+    steady solve's to say (:mod:`ploughsim.depth_range`). Remembered by the exact values
+    it reads (the same answer, bitwise).
     """
+    key = np.concatenate(
+        [
+            [geometry.pivot[2], skids.cylinder_minimum_length, skids.cylinder_maximum_length],
+            geometry.hinges[0],
+            geometry.shoe_centres[0],
+            geometry.depth_cylinder_arm_pins[0],
+            geometry.depth_cylinder_frame_pins[0],
+        ]
+    ).tobytes()
+    if key not in _LINKAGE_RANGES:
+        if len(_LINKAGE_RANGES) > 256:  # a long-lived process sweeping ploughs
+            _LINKAGE_RANGES.clear()
+        _LINKAGE_RANGES[key] = _scanned_linkage_depth_range(geometry, skids)
+    return _LINKAGE_RANGES[key]
+
+
+def _scanned_linkage_depth_range(
+    geometry: MechanismGeometry, skids: SkidSettings
+) -> tuple[float, float]:
     hinge_height = geometry.pivot[2] + geometry.hinges[0][2]
     shoe = geometry.shoe_centres[0]
     angles = np.linspace(-1.2, 1.2, 2401)

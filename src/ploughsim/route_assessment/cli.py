@@ -41,6 +41,26 @@ def add_route_command(subparsers) -> argparse.ArgumentParser:
     return route
 
 
+def check_route(scenario) -> list[str]:
+    """What ``route`` validates before its first solve, for ``check``; returns warnings.
+
+    Nothing where the deck has no route to assess (``route.geometry`` unset). Otherwise
+    the route, the seabed along it, the ground model and the targets are prepared as
+    ``route`` prepares them (:func:`ploughsim.route_assessment.problem.prepare_route`),
+    so ``check`` refuses what ``route`` refuses, with the same message naming the key.
+
+    Raises
+    ------
+    DeckError
+        Naming the key, for route inputs that cannot be used.
+    """
+    if not scenario.deck.route.is_assessment:
+        return []
+    from ploughsim.route_assessment.problem import prepare_route, route_warnings
+
+    return route_warnings(prepare_route(scenario))
+
+
 def _refuse(message: str) -> int:
     print(message, file=sys.stderr)
     return EXIT_DECK_ERROR

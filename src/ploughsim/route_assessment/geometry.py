@@ -5,12 +5,18 @@ increasing) or from a GeoJSON ``LineString`` (a bare geometry, a Feature or the 
 Feature of a FeatureCollection), whose KP is the start KP plus the length along it.
 Between vertices the position is linear in KP, so a CSV's KP (the surveyed chainage)
 is honoured even where it differs from the polyline length by the survey's rounding.
+
+A CSV may separate its columns by commas or semicolons and may give a length unit in
+the header (``kp [km]``, ``easting (m)``); its cells are plain numbers. Text is UTF-8
+(with or without a byte-order mark) or UTF-16 with a byte-order mark; anything else is
+refused naming the encoding to save it in.
 """
 
 from __future__ import annotations
 
 import csv
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,6 +25,10 @@ import numpy as np
 from ploughsim.deck.errors import DeckError
 
 GEOMETRY_KEY = "route.geometry"
+
+#: Most stations a route may have: 10 000 km at 10 m (the arrays along KP stay some
+#: hundreds of MB; a KP typed in millimetres or a spacing far too fine is stopped here).
+MAXIMUM_STATIONS = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -85,45 +95,102 @@ def _checked(kp, easting, northing, path: Path) -> RouteLine:
     return RouteLine(kp, easting, northing)
 
 
-def _read_csv(path: Path) -> RouteLine:
-    rows = [row for row in csv.reader(path.read_text(encoding="utf-8-sig").splitlines()) if row]
-    rows = [row for row in rows if not row[0].lstrip().startswith("#")]
-    header = [name.strip().lower() for name in rows[0]] if rows else []
-    missing = [name for name in ("kp", "easting", "northing") if name not in header]
-    if missing:
-        raise _refuse(f"{path.name}: needs columns kp, easting, northing; missing {missing}")
-    columns = [header.index(name) for name in ("kp", "easting", "northing")]
+def _header_column(cell: str, path: Path) -> tuple[str, float]:
+    """A header cell's name (lower case) and the factor of its unit to metres: ``kp``,
+    ``kp [km]``, ``easting (m)``."""
+    match = re.fullmatch(r"\s*([^\[\(]*?)\s*(?:[\[\(]\s*([^\]\)]*?)\s*[\]\)])?\s*", cell)
+    name, unit = (match.group(1), match.group(2)) if match else (cell.strip(), None)
+    name = name.lower()
+    if not unit or name not in ("kp", "easting", "northing"):
+        return name, 1.0
+    from ploughsim.units import to_si
+
     try:
-        values = np.array([[float(row[c]) for c in columns] for row in rows[1:]])
-    except (ValueError, IndexError):
-        raise _refuse(f"{path.name}: every row needs numbers in kp, easting, northing") from None
-    return _checked(*values.reshape(-1, 3).T, path)
+        return name, to_si(f"1 {unit}", "length")
+    except (ValueError, TypeError) as error:
+        raise _refuse(f"{path.name}: column {cell.strip()!r}: {error}") from None
 
 
-def _line_coordinates(document: dict, path: Path) -> list:
-    if document.get("type") == "FeatureCollection":
+def _decoded(path: Path) -> str:
+    """The file's text: UTF-8 (a BOM allowed) or UTF-16 with its BOM."""
+    data = path.read_bytes()
+    if data[:2] in (b"\xff\xfe", b"\xfe\xff"):
+        return data.decode("utf-16")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise _refuse(
+            f"{path.name}: not UTF-8 text (byte 0x{data[error.start]:02x} at position "
+            f"{error.start}); save it as UTF-8 (or UTF-16 with a byte-order mark)"
+        ) from None
+
+
+def _read_csv(path: Path) -> RouteLine:
+    lines = [line for line in _decoded(path).splitlines() if line.strip()]
+    lines = [line for line in lines if not line.lstrip().startswith("#")]
+    delimiter = ";" if lines and ";" in lines[0] and "," not in lines[0] else ","
+    rows = list(csv.reader(lines, delimiter=delimiter))
+    header = [_header_column(cell, path) for cell in rows[0]] if rows else []
+    names = [name for name, _ in header]
+    missing = [name for name in ("kp", "easting", "northing") if name not in names]
+    if missing:
+        raise _refuse(
+            f"{path.name}: needs a header row with columns kp, easting, northing (in m, or "
+            f"a unit in brackets: kp [km]); missing {missing}"
+        )
+    columns = [names.index(name) for name in ("kp", "easting", "northing")]
+    factors = np.array([header[c][1] for c in columns])
+    values = []
+    for number, row in enumerate(rows[1:], start=2):
+        try:
+            values.append([float(row[c]) for c in columns])
+        except IndexError:
+            raise _refuse(f"{path.name}: row {number} has {len(row)} columns") from None
+        except ValueError:
+            cells = ", ".join(repr(row[c].strip()) for c in columns)
+            raise _refuse(
+                f"{path.name}: row {number} ({cells}): kp, easting and northing must be plain "
+                f"numbers (a unit goes in the header, kp [km])"
+            ) from None
+    return _checked(*(np.array(values).reshape(-1, 3) * factors).T, path)
+
+
+def _line_coordinates(document, path: Path) -> list:
+    if isinstance(document, dict) and document.get("type") == "FeatureCollection":
         features = document.get("features") or []
-        if not features:
+        if not isinstance(features, list) or not features:
             raise _refuse(f"{path.name}: the FeatureCollection has no features")
         document = features[0]
-    if document.get("type") == "Feature":
+    if isinstance(document, dict) and document.get("type") == "Feature":
         document = document.get("geometry") or {}
-    if document.get("type") != "LineString":
-        raise _refuse(f"{path.name}: expected a GeoJSON LineString, got {document.get('type')!r}")
-    return document.get("coordinates") or []
+    kind = document.get("type") if isinstance(document, dict) else type(document).__name__
+    if kind != "LineString":
+        raise _refuse(
+            f"{path.name}: expected a GeoJSON LineString (a geometry, a Feature or a "
+            f"FeatureCollection whose first feature is one), got {kind!r}"
+        )
+    coordinates = document.get("coordinates")
+    if not isinstance(coordinates, list):
+        raise _refuse(f"{path.name}: the LineString's coordinates must be a list of points")
+    return coordinates
 
 
 def _read_geojson(path: Path, start_kp: float) -> RouteLine:
     try:
-        document = json.loads(path.read_text(encoding="utf-8"))
+        document = json.loads(_decoded(path))
     except json.JSONDecodeError as error:
         raise _refuse(f"{path.name}: not JSON ({error.msg}, line {error.lineno})") from None
+    coordinates = _line_coordinates(document, path)
     try:
-        points = np.array([[float(c[0]), float(c[1])] for c in _line_coordinates(document, path)])
-    except (TypeError, ValueError, IndexError):
-        raise _refuse(f"{path.name}: each coordinate must be [easting, northing]") from None
+        points = np.array([[float(c[0]), float(c[1])] for c in coordinates]).reshape(-1, 2)
+    except (TypeError, ValueError, IndexError, KeyError):
+        raise _refuse(
+            f"{path.name}: each coordinate must be [easting, northing] in numbers (m)"
+        ) from None
     if points.shape[0] < 2:
-        raise _refuse(f"{path.name}: a route needs at least two points")
+        raise _refuse(f"{path.name}: a route needs at least two points, got {points.shape[0]}")
+    if not np.all(np.isfinite(points)):
+        raise _refuse(f"{path.name}: every easting and northing must be a finite number")
     lengths = np.hypot(*np.diff(points, axis=0).T)
     kp = start_kp + np.concatenate([[0.0], np.cumsum(lengths)])
     return _checked(kp, points[:, 0], points[:, 1], path)
@@ -149,8 +216,31 @@ def read_route(file: str, folder: Path, start_kp: float = 0.0) -> RouteLine:
         raise _refuse(f"cannot read {path}: {error}") from None
 
 
+def _check_station_count(route: RouteLine, spacing: float) -> None:
+    count = route.length / spacing + 1.0
+    if not count <= MAXIMUM_STATIONS:
+        raise DeckError(
+            [
+                (
+                    "route.station_spacing",
+                    f"{spacing:g} m along a route of {route.length:.6g} m (KP {route.kp[0]:g} "
+                    f"to {route.kp[-1]:.6g} m in {GEOMETRY_KEY}) gives {count:.3g} stations; "
+                    f"at most {MAXIMUM_STATIONS}: a longer spacing, or check the route's KP "
+                    f"are in metres",
+                )
+            ]
+        )
+
+
 def station_kps(route: RouteLine, spacing: float) -> np.ndarray:
-    """Station KPs every ``spacing`` from the route's start, and its end [m]."""
+    """Station KPs every ``spacing`` from the route's start, and its end [m].
+
+    Raises
+    ------
+    DeckError
+        Naming ``route.station_spacing`` beyond :data:`MAXIMUM_STATIONS` stations.
+    """
+    _check_station_count(route, spacing)
     count = int(np.floor(route.length / spacing + 1e-9))
     stations = route.kp[0] + spacing * np.arange(count + 1)
     if route.kp[-1] - stations[-1] > 1e-6 * spacing:

@@ -194,3 +194,42 @@ def slope_flags(problem: RouteProblem) -> tuple[np.ndarray, np.ndarray]:
     along = np.abs(problem.seabed.slope_along) > limits.longitudinal
     across = np.abs(problem.seabed.slope_across) > limits.transverse
     return along, across
+
+
+def _kp_ranges(kp: np.ndarray, mask: np.ndarray) -> str:
+    """'KP a-b m, c-d m' of the runs of stations where ``mask`` holds (at most three)."""
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
+    runs = [f"{kp[start]:.0f}-{kp[end - 1]:.0f} m" for start, end in edges.reshape(-1, 2)]
+    more = f" and {len(runs) - 3} more" if len(runs) > 3 else ""
+    return "KP " + ", ".join(runs[:3]) + more
+
+
+def route_warnings(problem: RouteProblem) -> list[str]:
+    """What ``check`` says of a route it accepts: stations the assessment will flag
+    before any solve (no data within ``route.max_data_spacing``, a target deeper than
+    the plough cuts, a slope beyond what the plough holds)."""
+    keys = problem.scenario.deck.route
+    kp = problem.kp
+    warnings = []
+    insufficient = problem.ground.data_distance > keys.max_data_spacing
+    if insufficient.any():
+        warnings.append(
+            f"route: {int(insufficient.sum())} of {kp.size} stations have no data of their "
+            f"unit within route.max_data_spacing ({keys.max_data_spacing:g} m), "
+            f"{_kp_ranges(kp, insufficient)}: flagged insufficient information"
+        )
+    wanted = problem.target + problem.seabed.height_above_reference
+    deep = wanted > problem.plough.maximum_depth + 1e-9
+    if deep.any():
+        warnings.append(
+            f"route: the target DoL needs a share depth beyond the plough's maximum "
+            f"({problem.plough.maximum_depth:.2f} m) at {int(deep.sum())} stations, "
+            f"{_kp_ranges(kp, deep)}: below target there"
+        )
+    for flags, name in zip(slope_flags(problem), ("along", "across"), strict=True):
+        if flags.any():
+            warnings.append(
+                f"route: the seabed slope {name} exceeds the plough's limit at "
+                f"{int(flags.sum())} stations, {_kp_ranges(kp, flags)}"
+            )
+    return warnings

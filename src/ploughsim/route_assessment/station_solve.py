@@ -114,8 +114,10 @@ def node_scenario(base: Scenario, soil: dict, slope_along: float, slope_across: 
 
 #: Largest change of depth over which a solution warm-starts the next solve [m]:
 #: measured, a start 0.3 m or more away costs 3 to 10 times a cold start (Newton's
-#: backtracking from a poor start), one at the same depth a fifth of it.
-WARM_START_DEPTH = 0.02
+#: backtracking from a poor start), one at the same depth a fifth of it. In soft clay at
+#: 1.45 m (80 m/h), a start 0.02 m away took 0.18 s against a cold 0.36 s, 0.05 m away
+#: 0.24 s against 0.33 s, 0.1 m away 0.42 s against 0.40 s (one run each, load 5.5).
+WARM_START_DEPTH = 0.05
 
 
 class _WarmSteady:
@@ -134,6 +136,8 @@ class _WarmSteady:
         self.scenario = scenario
         self.last = initial
         self.model = None
+        # every solution of the node, so that a new depth starts from the nearest one
+        self._solutions = [] if initial is None else [initial]
 
     def _model_at(self, depth: float, speed: float):
         if self.model is None:
@@ -148,14 +152,25 @@ class _WarmSteady:
             check_reachable(model)
         return replace(model, speed=speed) if speed != model.speed else model
 
+    def _start(self, depth: float):
+        """The solution nearest in depth (the latest of equals), if within
+        :data:`WARM_START_DEPTH`."""
+        best = None
+        for solution in self._solutions:
+            if abs(solution.share_depth - depth) <= WARM_START_DEPTH and (
+                best is None or abs(solution.share_depth - depth) <= abs(best.share_depth - depth)
+            ):
+                best = solution
+        return best
+
     def __call__(self, depth: float, speed: float):
         model = self._model_at(depth, speed)
-        near = self.last is not None and abs(self.last.share_depth - depth) <= WARM_START_DEPTH
         # forward differences: half the cost of a solve, the same equilibrium within
         # Newton's tolerance (see steady_state)
         self.last = steady_state(
-            self.scenario, model, initial=self.last if near else None, forward_differences=True
+            self.scenario, model, initial=self._start(depth), forward_differences=True
         )
+        self._solutions.append(self.last)
         return self.last
 
 
