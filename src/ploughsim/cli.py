@@ -378,9 +378,14 @@ def main(argv: list[str] | None = None) -> int:
     )
     run.set_defaults(handler=_run)
     report = commands.add_parser(
-        "report", help="write a self-contained HTML report of a run's or a study's results"
+        "report",
+        help="write a self-contained HTML report of a run's, a study's or a route's results",
     )
-    report.add_argument("results", help="results.nc of a run or sweep.nc of a study")
+    report.add_argument(
+        "results",
+        help="results.nc of a run, sweep.nc of a study, or route.nc of a route assessment "
+        "(or its folder)",
+    )
     report.add_argument("--out", help="HTML file (default: report.html beside the results)")
     report.set_defaults(handler=_report)
     check = commands.add_parser("check", help="validate a deck only")

@@ -11,7 +11,9 @@ loads from outside.
 Layout for a run: header (scenario, version, deck hash, date, engine settings), inputs,
 key results and events, plots against time or distance, the 3-D replay, references and
 assumptions. For a study: header, inputs of the base deck, the cases with failed ones
-marked, plots over the swept dimensions, references.
+marked, plots over the swept dimensions, references. For a route assessment (route.nc):
+header, the summary and its failing sections, the alignment chart, the plan view
+coloured by the margin to the target DoL, the KP-range register, the inputs.
 """
 
 from __future__ import annotations
@@ -25,10 +27,19 @@ import plotly.offline
 import xarray as xr
 
 from ploughsim.output.atomic import write_text_atomically
-from ploughsim.report import inputs, references, replay, run_plots, study_plots, summary
+from ploughsim.report import (
+    inputs,
+    references,
+    replay,
+    route_plots,
+    run_plots,
+    study_plots,
+    summary,
+)
 from ploughsim.report.figures import PLOT_CONFIG, dumps, figure_json
 from ploughsim.report.labels import display_unit, format_number
 from ploughsim.report.loading import (
+    ROUTE,
     RUN,
     DeckRecord,
     deck_record,
@@ -316,13 +327,113 @@ def _study_page(dataset: xr.Dataset, page: _Page) -> str:
     return header
 
 
+def _route_summary_body(result: dict) -> str:
+    rows = [
+        ["mode", _text(result["mode"])],
+        ["route length", f"{format_number(result['route_length_m'] / 1e3)} km"],
+        ["stations", _text(result["stations"])],
+    ]
+    if result["mode"] != "dynamic":
+        rows.append(["steady solves (table nodes)", _text(result["solved_nodes"])])
+    for case, hours in result["duration_h"].items():
+        rows.append([f"duration, {_text(case)}", f"{format_number(hours)} h"])
+    for case, share in result["share_meeting_target"].items():
+        rows.append([f"share of the route meeting the target, {_text(case)}", f"{share:.1%}"])
+    if "expected_share_meeting_target" in result:
+        rows.append(
+            [
+                f"expected share meeting the target ({_text(result['realisations'])} realisations)",
+                f"{result['expected_share_meeting_target']:.1%}",
+            ]
+        )
+    body = _table(["", ""], rows)
+    failing = result["failing_sections"]
+    if not failing:
+        return body + '<p class="note">Every section meets its target DoL.</p>'
+    failing_rows = [
+        [
+            format_number(section["start_kp"]),
+            format_number(section["end_kp"]),
+            _text(section["ground_unit"]),
+            format_number(section["target_dol"]),
+            format_number(section["dol_best"]),
+            _text(section["why"]),
+        ]
+        for section in failing
+    ]
+    return (
+        body
+        + "<h3>Sections short of the target or without data</h3>"
+        + _table(
+            ["start KP [m]", "end KP [m]", "unit", "target DoL [m]", "best DoL [m]", "why"],
+            failing_rows,
+            ["failed"] * len(failing_rows),
+        )
+    )
+
+
+def _register_body(rows: list[dict]) -> str:
+    from ploughsim.route_assessment.register import column_headings, row_cells
+
+    headings = [_text(heading) for heading in column_headings()]
+    cells = [
+        ["" if cell is None else _text(cell) for cell in row_cells(row, digits=4)] for row in rows
+    ]
+    classes = ["failed" if row["dol_best"] < row["target_dol"] - 1e-3 else "" for row in rows]
+    note = (
+        '<p class="note">As register.csv: one row per KP range of one unit, target, data '
+        "confidence, outcome and governing limit; predicted DoL the least over the range. "
+        "Rows short of the target are marked.</p>"
+    )
+    return note + _table(headings, cells, classes)
+
+
+def _route_page(dataset: xr.Dataset, page: _Page) -> str:
+    from ploughsim.route_assessment.register import register_rows
+    from ploughsim.route_assessment.register import summary as route_summary
+
+    record = deck_record(dataset)
+    rows = register_rows(dataset)
+    result = route_summary(dataset, rows)
+    header = _header(dataset, str(dataset.attrs.get("title") or "ploughsim route assessment"))
+    page.section("summary", "Summary", _route_summary_body(result))
+    page.section(
+        "alignment",
+        "Alignment chart",
+        page.plot(
+            "alignment",
+            "Along KP",
+            route_plots.alignment_figure(dataset),
+            "Top to bottom: seabed and DoL reference; ground units with the strength "
+            "multiplier and the CPTs' mean qc; tow force against the spread's limits; "
+            "achieved DoL against the target and the plough's maximum depth; speed and "
+            "cumulative time; flags.",
+        ),
+    )
+    page.section(
+        "plan",
+        "Plan view",
+        page.plot(
+            "route-plan",
+            "Route coloured by the margin to the target DoL",
+            route_plots.plan_figure(dataset),
+            "Best estimate; red short of the target, green deeper than it.",
+        ),
+    )
+    page.section("register", "KP-range register", _register_body(rows))
+    page.section("inputs", "Inputs", _inputs_body(record))
+    return header
+
+
 def build_report(dataset: xr.Dataset) -> str:
-    """The report of a run or a study as one self-contained HTML document.
+    """The report of a run, a study or a route assessment as one self-contained HTML
+    document.
 
     Parameters
     ----------
     dataset
-        A run's results Dataset or a study's sweep Dataset, loaded.
+        A run's results Dataset, a study's sweep Dataset or a route assessment's
+        (route.nc), loaded.
 
     Raises
     ------
@@ -331,7 +442,8 @@ def build_report(dataset: xr.Dataset) -> str:
     """
     kind = results_kind(dataset)
     page = _Page()
-    header = _run_page(dataset, page) if kind == RUN else _study_page(dataset, page)
+    pages = {RUN: _run_page, ROUTE: _route_page}
+    header = pages.get(kind, _study_page)(dataset, page)
     navigation = (
         "<nav>"
         + "".join(
@@ -360,7 +472,8 @@ def write_report(results: str | Path, out: str | Path | None = None) -> Path:
     Parameters
     ----------
     results
-        ``results.nc`` of a run or ``sweep.nc`` of a study.
+        ``results.nc`` of a run, ``sweep.nc`` of a study, or ``route.nc`` of a route
+        assessment (or its results folder).
     out
         The HTML file; default ``report.html`` beside ``results``.
 
@@ -371,5 +484,6 @@ def write_report(results: str | Path, out: str | Path | None = None) -> Path:
     """
     results = Path(results)
     dataset = open_results(results)
-    target = Path(out) if out is not None else results.parent / REPORT_FILENAME
+    beside = results if results.is_dir() else results.parent
+    target = Path(out) if out is not None else beside / REPORT_FILENAME
     return write_text_atomically(target, build_report(dataset))

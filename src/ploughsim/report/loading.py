@@ -17,6 +17,11 @@ import xarray as xr
 
 RUN = "run"
 STUDY = "study"
+ROUTE = "route"
+#: The file ``ploughsim route`` writes in its results folder.
+ROUTE_FILENAME = "route.nc"
+#: Attributes of route.nc that NetCDF stores as JSON text (lists of names).
+ROUTE_JSON_ATTRIBUTES = ("unit_names", "governing_limits", "section_terminations")
 
 
 class ReportInputError(ValueError):
@@ -29,7 +34,8 @@ def open_results(path: str | Path) -> xr.Dataset:
     Parameters
     ----------
     path
-        ``results.nc`` of ``ploughsim run`` or ``sweep.nc`` of ``ploughsim study``.
+        ``results.nc`` of ``ploughsim run``, ``sweep.nc`` of ``ploughsim study``, or
+        ``route.nc`` of ``ploughsim route`` (or the folder holding it).
 
     Raises
     ------
@@ -37,6 +43,8 @@ def open_results(path: str | Path) -> xr.Dataset:
         If the file is missing or unreadable, or not written by ploughsim.
     """
     path = Path(path)
+    if path.is_dir() and (path / ROUTE_FILENAME).is_file():  # a route results folder
+        path = path / ROUTE_FILENAME
     if not path.is_file():
         raise ReportInputError(f"no such results file: {path}")
     try:
@@ -47,12 +55,16 @@ def open_results(path: str | Path) -> xr.Dataset:
         reason = str(error).strip().split(". ")[0].splitlines()[0] if str(error).strip() else ""
         reason = reason or type(error).__name__
         raise ReportInputError(f"{path}: not a readable NetCDF file ({reason})") from None
-    results_kind(loaded, str(path))  # refuses what is not ours before anything is built
+    if results_kind(loaded, str(path)) == ROUTE:  # refuses what is not ours first
+        for name in ROUTE_JSON_ATTRIBUTES:
+            if isinstance(loaded.attrs.get(name), str):
+                loaded.attrs[name] = json_attribute(loaded, name, [])
     return loaded
 
 
 def results_kind(dataset: xr.Dataset, name: str = "the Dataset") -> str:
-    """``"run"`` or ``"study"``; raises :class:`ReportInputError` for anything else."""
+    """``"run"``, ``"study"`` or ``"route"`` (a route assessment's route.nc: dimensions
+    ``kp`` and ``case``); raises :class:`ReportInputError` for anything else."""
     if "ploughsim_version" not in dataset.attrs:
         raise ReportInputError(
             f"{name}: not a ploughsim results file (no ploughsim_version attribute)"
@@ -61,9 +73,11 @@ def results_kind(dataset: xr.Dataset, name: str = "the Dataset") -> str:
         return STUDY
     if "time" in dataset.dims and "tow_force" in dataset:
         return RUN
+    if {"kp", "case"} <= set(dataset.dims) and "tow_force" in dataset:
+        return ROUTE
     raise ReportInputError(
-        f"{name}: a ploughsim file, but neither a run (time, tow_force) nor a study "
-        "(sweep_axes, status)"
+        f"{name}: a ploughsim file, but neither a run (time, tow_force), a study "
+        "(sweep_axes, status) nor a route assessment (kp, case, tow_force)"
     )
 
 

@@ -127,6 +127,18 @@ def _station_variables(problem: RouteProblem) -> dict:
     }
 
 
+def _cpt_attributes(problem: RouteProblem) -> dict:
+    """``cpt_kp`` [m] and ``cpt_mean_qc`` [Pa], the mean cone resistance of each CPT
+    over 0 to the deepest target DoL (the alignment chart's markers); none without CPTs."""
+    deepest = float(np.max(problem.target))
+    kp, qc = [], []
+    for cpt in problem.ground.cpts:
+        inside = cpt.profile.depth <= max(deepest, float(cpt.profile.depth[0]))
+        kp.append(float(cpt.kp))
+        qc.append(float(np.mean(cpt.profile.qc[inside])))
+    return {"cpt_kp": np.array(kp), "cpt_mean_qc": np.array(qc)} if kp else {}
+
+
 def route_dataset(
     problem: RouteProblem,
     results: dict[str, dict],
@@ -215,6 +227,7 @@ def route_dataset(
         "solved_nodes": nodes,
         "table_seconds": seconds,
         "dol_reference": deck.route.dol_reference,
+        **_cpt_attributes(problem),
     }
     return xr.Dataset(variables, coords=coordinates, attrs=attributes)
 

@@ -27,6 +27,16 @@ FLAG_COLOURS = {
 }
 
 
+def cpt_markers(dataset: xr.Dataset) -> tuple[np.ndarray, np.ndarray]:
+    """KP [m] and mean qc over the cut [Pa] of the route's CPTs, from route.nc's
+    attributes ``cpt_kp`` and ``cpt_mean_qc`` (empty where there are none)."""
+    kp = np.atleast_1d(np.asarray(dataset.attrs.get("cpt_kp", []), dtype=float))
+    qc = np.atleast_1d(np.asarray(dataset.attrs.get("cpt_mean_qc", []), dtype=float))
+    if kp.shape != qc.shape:
+        return np.array([]), np.array([])
+    return kp, qc
+
+
 def _band(axis, kp, low, high, colour, label):
     axis.fill_between(kp, low, high, color=colour, alpha=0.25, linewidth=0, label=label)
 

@@ -126,19 +126,34 @@ def _register_rows(dataset: xr.Dataset) -> list[dict]:
     return rows
 
 
+def column_headings() -> list[str]:
+    """The register's column names with their units, ``peak_tow_force [kN]``."""
+    return [f"{name} [{units}]" if units else name for name, units in COLUMNS]
+
+
+def row_cells(row: dict, digits: int = 6) -> list[str | None]:
+    """A register row's cells in column order: numbers to ``digits`` significant
+    digits, None where NaN, text as it is."""
+    cells = []
+    for name, _ in COLUMNS:
+        value = row[name]
+        if isinstance(value, float):
+            cells.append(None if np.isnan(value) else f"{value:.{digits}g}")
+        else:
+            cells.append(str(value))
+    return cells
+
+
 def register_csv(rows: list[dict]) -> str:
     """The register as CSV text, units in the header."""
-    header = ",".join(f"{name} [{units}]" if units else name for name, units in COLUMNS)
-    lines = [header]
+    lines = [",".join(column_headings())]
     for row in rows:
-        cells = []
-        for name, _ in COLUMNS:
-            value = row[name]
-            if isinstance(value, float):
-                cells.append("" if np.isnan(value) else f"{value:.6g}")
-            else:
-                cells.append(f'"{value}"' if "," in str(value) else str(value))
-        lines.append(",".join(cells))
+        cells = row_cells(row)
+        lines.append(
+            ",".join(
+                "" if cell is None else (f'"{cell}"' if "," in cell else cell) for cell in cells
+            )
+        )
     return "\n".join(lines) + "\n"
 
 

@@ -9,29 +9,19 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import numpy as np
-
 from ploughsim.output.atomic import write_text_atomically
 from ploughsim.output.writers import json_safe, netcdf_safe_attributes
-from ploughsim.route_assessment.chart import alignment_chart, plan_view
+from ploughsim.route_assessment.chart import alignment_chart, cpt_markers, plan_view
 from ploughsim.route_assessment.register import register_csv, register_rows, summary
 from ploughsim.studies.sweep import write_dataset
 
 FILES = ("route.nc", "register.csv", "summary.json", "alignment.png", "plan.png")
 
 
-def _cpt_markers(problem) -> list[tuple[float, float]]:
-    """(KP, mean qc over the cut) of each CPT, for the chart."""
-    deepest = float(np.max(problem.target))
-    markers = []
-    for cpt in problem.ground.cpts:
-        inside = cpt.profile.depth <= max(deepest, float(cpt.profile.depth[0]))
-        markers.append((cpt.kp, float(np.mean(cpt.profile.qc[inside]))))
-    return markers
-
-
 def write_assessment(dataset, problem, folder: Path) -> dict:
-    """Write the assessment's files into ``folder`` (created); returns the summary."""
+    """Write the assessment's files into ``folder`` (created); returns the summary.
+
+    Everything is read from ``dataset`` (``problem`` is kept for the callers)."""
     folder.mkdir(parents=True, exist_ok=True)
     rows = register_rows(dataset)
     result = summary(dataset, rows)
@@ -42,6 +32,8 @@ def write_assessment(dataset, problem, folder: Path) -> dict:
     write_text_atomically(
         folder / "summary.json", json.dumps(json_safe(result), indent=2, allow_nan=False) + "\n"
     )
-    alignment_chart(dataset, folder / "alignment.png", _cpt_markers(problem))
+    alignment_chart(
+        dataset, folder / "alignment.png", list(zip(*cpt_markers(dataset), strict=True))
+    )
     plan_view(dataset, folder / "plan.png")
     return result
