@@ -46,7 +46,7 @@ UNITS = {
     "skid_normal_force_starboard": ("N", "starboard skid normal force"),
     "heel_normal_force": ("N", "heel normal force"),
     "pitch": ("rad", "pitch, nose up positive"),
-    "roll": ("rad", "roll"),
+    "roll": ("rad", "roll, port side up positive"),
     "depth_of_lowering": ("m", "achieved depth of lowering below the DoL reference"),
     "margin": ("m", "achieved DoL minus target DoL"),
     "meets_target": ("1", "1 where the target DoL is met"),

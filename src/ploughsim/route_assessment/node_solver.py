@@ -28,22 +28,22 @@ def node_soil(soil: dict, parameter: str | None, best: float | None, log_multipl
 
 
 def _node_arguments(problem, key) -> tuple:
-    unit, log_multiplier, along, depth = key
+    unit, log_multiplier, along, depth, across = key
     ground = problem.ground
     soil = node_soil(ground.soils[unit], ground.parameters[unit], ground.best[unit], log_multiplier)
-    # the bed across is level at the node: the across slope only enters the tipping flag;
-    # a grid node outside the plough's depth range is solved at the range's end
+    # the node's bed is the plane of its slopes along and across; a grid node outside
+    # the plough's depth range is solved at the range's end
     plough = problem.plough
-    return soil, along, 0.0, float(np.clip(depth, plough.minimum_depth, plough.maximum_depth))
+    return soil, along, across, float(np.clip(depth, plough.minimum_depth, plough.maximum_depth))
 
 
 def solve_nodes_here(problem, keys) -> dict:
     """Solve each node key in this process."""
     values, last, previous = {}, None, None
-    # same bed and depth in turn (unit, slope, depth, strength): each warm-starts the
+    # same bed and depth in turn (unit, slopes, depth, strength): each warm-starts the
     # next; across slopes or depths a warm start was measured to cost more than a cold
     # one (on a slope the heights at the layback move by metres)
-    for key in sorted(keys, key=lambda key: (key[0], key[2], key[3], key[1])):
+    for key in sorted(keys, key=lambda key: (key[0], key[2], key[4], key[3], key[1])):
         same_bed = previous is not None and previous[2:] == key[2:]
         values[key], last = solve_node(
             problem.scenario,

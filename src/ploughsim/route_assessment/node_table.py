@@ -1,10 +1,11 @@
 r"""The solved table: station inputs on a grid of nodes, interpolated multilinearly.
 
 A station's inputs are its unit, the log strength multiplier :math:`\ln m`, the slope
-angle along the route and the required share depth. Each continuous input is placed
-on a uniform grid of nodes (steps ``route.strength_resolution``, ``slope_resolution``,
-``depth_resolution``); a station between nodes takes the multilinear blend of the
-solved channels at the (up to 8) corners of its cell, and a
+angle along the route, the required share depth and the slope angle across. Each
+continuous input is placed on a uniform grid of nodes (steps
+``route.strength_resolution``, ``slope_resolution``, ``depth_resolution``,
+``slope_resolution``); a station between nodes takes the multilinear blend of the
+solved channels at the (up to 16) corners of its cell, and a
 station on a node (within :data:`ON_NODE` of a step) takes that node alone. So a route
 whose stations share inputs (one unit on a flat bed, say) costs one steady solve, and
 any route costs as many solves as distinct nodes its stations touch, not one per
@@ -22,7 +23,7 @@ import numpy as np
 #: A value within this fraction of a step from a node is on the node.
 ON_NODE = 1e-6
 
-NodeKey = tuple[int, float, float, float]  # unit, ln m, slope along, share depth
+NodeKey = tuple[int, float, float, float, float]  # unit, ln m, along, depth, across
 
 
 def _node(index: int, step: float) -> float:
@@ -60,7 +61,8 @@ def _node(index: int, step: float, origin: float) -> float:
 def station_corners(
     unit: int, inputs: Iterable[float], steps: Iterable[float], origins, bounds=None
 ):
-    """The node keys (unit, ln m, slope along, depth) of a station's cell and their
+    """The node keys (unit, then one node per input: ln m, slope along, depth, slope
+    across) of a station's cell and their
     weights (summing to one). Each input's grid is ``origin + k step``: a case whose
     inputs sit on its origins (a uniform unit's low, best or high estimate on a flat
     bed) is solved exactly there. ``bounds`` per input, (low, high) or None, keep the

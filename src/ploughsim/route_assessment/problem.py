@@ -50,10 +50,16 @@ class RouteProblem:
         return int(self.kp.size)
 
     @property
-    def steps(self) -> tuple[float, float, float]:
-        """Node steps of (ln m, slope along, depth)."""
+    def steps(self) -> tuple[float, float, float, float]:
+        """Node steps of (ln m, slope along, depth, slope across): the across slope is
+        binned as the along slope is, on ``route.slope_resolution``."""
         keys = self.scenario.deck.route
-        return (keys.strength_resolution, keys.slope_resolution, keys.depth_resolution)
+        return (
+            keys.strength_resolution,
+            keys.slope_resolution,
+            keys.depth_resolution,
+            keys.slope_resolution,
+        )
 
     def required_depth(self) -> np.ndarray:
         """Share depth below the local bed for the target DoL, within the plough's

@@ -1,8 +1,11 @@
 r"""Quasi-static assessment along KP: each station's steady tow, from the solved table.
 
 For one case (low, best or high estimates, or one Monte Carlo realisation) every station
-gets its strength multiplier :math:`\ln m = \ln m_{CPT} + \ln m_{case}`, its slopes and
-its required share depth; its channels are blended from the table's nodes
+gets its strength multiplier :math:`\ln m = \ln m_{CPT} + \ln m_{case}`, its slopes
+along and across (the node's bed is the plane of both, so roll and the port/starboard
+split of the skid loads follow the side slope; the across slope binned to its nearest
+node) and its required share depth; its
+channels are blended from the table's nodes
 (:mod:`ploughsim.route_assessment.node_table`), each node the decision of
 :mod:`ploughsim.route_assessment.station_solve`. Then:
 
@@ -55,23 +58,42 @@ def case_log_multiplier(problem: RouteProblem, case: str) -> np.ndarray:
     return np.log(problem.ground.cpt_multiplier) + case_offset(problem, case)[problem.ground.unit]
 
 
+def binned_across_slope(problem: RouteProblem) -> np.ndarray:
+    """The across slope of each station on its nearest node of ``route.slope_resolution``
+    [rad]: binned, not blended.
+
+    Blending would put every station of a side slope between two nodes, so each
+    (unit, slope along, depth) cell would be solved twice: measured, the route
+    benchmark's table went from 39 to 69 nodes and the example's from 192 to 378, for
+    across slopes under 0.52 deg. On its nearest node a station's roll is off by at most
+    half a step (0.5 deg at 1 deg) and the port/starboard split by the split's change
+    over half a step (1.7 % of the uphill skid load at 0.5 deg on the 180 t plough in
+    soft clay, tests/test_route_across_slope.py); the tow force, nearly even in the
+    slope, by 1e-4.
+    """
+    step = problem.steps[3]
+    return np.round(problem.seabed.slope_across / step) * step
+
+
 def station_inputs(problem: RouteProblem, log_multiplier: np.ndarray, offset=None):
     """The node corners of every station for the given ln m; the strength grid of each
     unit starts at ``offset[unit]`` (the case's ln(estimate / best); default zero), the
-    slope grid at level and the depth grid at the station's target DoL (so a flat
-    station at its target is on a node)."""
+    slope grids (along and across) at level and the depth grid at the station's target
+    DoL (so a flat station at its target is on a node); the across slope on its nearest
+    node (:func:`binned_across_slope`)."""
     depth = problem.required_depth()
     seabed = problem.seabed
+    across = binned_across_slope(problem)
     offset = np.zeros(len(problem.ground.names)) if offset is None else offset
     unit = problem.ground.unit
     depths = (problem.plough.minimum_depth, problem.plough.maximum_depth)
     return [
         station_corners(
             int(unit[i]),
-            (log_multiplier[i], seabed.slope_along[i], depth[i]),
+            (log_multiplier[i], seabed.slope_along[i], depth[i], across[i]),
             problem.steps,
-            (offset[unit[i]], 0.0, problem.target[i]),
-            (None, None, depths),
+            (offset[unit[i]], 0.0, problem.target[i], 0.0),
+            (None, None, depths, None),
         )
         for i in range(problem.station_count)
     ]

@@ -37,6 +37,10 @@ COLUMNS = (
     ("duration", "h"),
     ("flags", ""),
     ("governing_limit", ""),
+    ("mean_skid_load_port", "kN"),
+    ("mean_skid_load_starboard", "kN"),
+    ("least_skid_load", "kN"),
+    ("peak_roll", "deg"),
 )
 
 
@@ -54,6 +58,21 @@ def _flags(best: xr.Dataset, part: slice) -> str:
     names = [name for name in best.data_vars if name.startswith("flag_")]
     raised = [name.removeprefix("flag_") for name in names if best[name].values[part].any()]
     return ";".join(raised)
+
+
+def _side_loads(best: xr.Dataset, part: slice) -> dict:
+    """Mean skid normal force per side and the least of either [kN]; the roll of largest
+    size, signed (port side up positive, as the across slope rising to port) [deg]."""
+    port = best["skid_normal_force_port"].values[part] / 1e3
+    starboard = best["skid_normal_force_starboard"].values[part] / 1e3
+    roll = np.degrees(best["roll"].values[part])
+    peak = np.nan if np.all(np.isnan(roll)) else float(roll[np.nanargmax(np.abs(roll))])
+    return {
+        "mean_skid_load_port": float(np.nanmean(port)),
+        "mean_skid_load_starboard": float(np.nanmean(starboard)),
+        "least_skid_load": float(np.nanmin(np.minimum(port, starboard))),
+        "peak_roll": peak,
+    }
 
 
 def register_rows(dataset: xr.Dataset) -> list[dict]:
@@ -115,6 +134,7 @@ def _register_rows(dataset: xr.Dataset) -> list[dict]:
             "duration": float(np.nansum(best["duration"].values[part])) / 3600.0,
             "flags": _flags(best, part),
             "governing_limit": limits[int(best["governing_limit"].values[first])],
+            **_side_loads(best, part),
         }
         if monte_carlo:
             percentiles = dataset["depth_of_lowering_percentiles"]
