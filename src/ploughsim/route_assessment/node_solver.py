@@ -40,11 +40,11 @@ def _node_arguments(problem, key) -> tuple:
 def solve_nodes_here(problem, keys) -> dict:
     """Solve each node key in this process."""
     values, last, previous = {}, None, None
-    # same bed and depth in turn (unit, slopes, depth, strength): each warm-starts the
-    # next; across slopes or depths a warm start was measured to cost more than a cold
-    # one (on a slope the heights at the layback move by metres)
+    # in turn by unit, slopes, depth, strength: each warm-starts the next on the same
+    # bed; across slopes a warm start was measured to cost more than a cold one (on a
+    # slope the heights at the layback move by metres)
     for key in sorted(keys, key=lambda key: (key[0], key[2], key[4], key[3], key[1])):
-        same_bed = previous is not None and previous[2:] == key[2:]
+        same_bed = previous is not None and (previous[2], previous[4]) == (key[2], key[4])
         values[key], last = solve_node(
             problem.scenario,
             *_node_arguments(problem, key),

@@ -38,6 +38,7 @@ from scipy.optimize import brentq
 from ploughsim.build.plough_model import build_plough_model, check_reachable
 from ploughsim.deck.loader import DeckError, Scenario
 from ploughsim.model.towing_limits import horizontal_pull
+from ploughsim.route_assessment.depth_shift import shifted_start
 from ploughsim.steady import SteadyStateError, steady_state
 
 #: Relative tolerance of the speed and depth roots [-]: at most 0.3 m/h at 300 m/h, 1.5 mm at
@@ -119,6 +120,13 @@ def node_scenario(base: Scenario, soil: dict, slope_along: float, slope_across: 
 #: 0.24 s against 0.33 s, 0.1 m away 0.42 s against 0.40 s (one run each, load 5.5).
 WARM_START_DEPTH = 0.05
 
+#: Depths closer than this are one depth for a warm start [m]; farther, the solution is
+#: first moved to the new depth (:mod:`ploughsim.route_assessment.depth_shift`): measured
+#: on the benchmark's sand, soft and firm clay at 80 m/h, from 1.45 m to 1.2-1.8 m, a
+#: moved start took 0.17-0.43 s against 0.69-0.86 s cold (load 16), the same equilibrium
+#: within 1.3e-10 in tow force; 0.75 m away the shoes leave the bracket (cold start).
+SAME_DEPTH = 1e-9
+
 
 class _WarmSteady:
     """Steady solves of one node's scenario, each started from the last solution when
@@ -152,23 +160,28 @@ class _WarmSteady:
             check_reachable(model)
         return replace(model, speed=speed) if speed != model.speed else model
 
-    def _start(self, depth: float):
-        """The solution nearest in depth (the latest of equals), if within
-        :data:`WARM_START_DEPTH`."""
-        best = None
-        for solution in self._solutions:
-            if abs(solution.share_depth - depth) <= WARM_START_DEPTH and (
-                best is None or abs(solution.share_depth - depth) <= abs(best.share_depth - depth)
-            ):
-                best = solution
-        return best
+    def _start(self, model, depth: float):
+        """The Newton start at ``depth``: the solution nearest in depth (the latest of
+        equals) as it is where at that depth, else moved to it
+        (:func:`ploughsim.route_assessment.depth_shift.shifted_start`), else as it is
+        within :data:`WARM_START_DEPTH`; None (the kinematic cold start) without one."""
+        if not self._solutions:
+            return None
+        nearest = min(reversed(self._solutions), key=lambda s: abs(s.share_depth - depth))
+        change = abs(nearest.share_depth - depth)
+        if change <= SAME_DEPTH:
+            return nearest
+        moved = shifted_start(model, nearest, depth)
+        if moved is not None:
+            return moved
+        return nearest if change <= WARM_START_DEPTH else None
 
     def __call__(self, depth: float, speed: float):
         model = self._model_at(depth, speed)
         # forward differences: half the cost of a solve, the same equilibrium within
         # Newton's tolerance (see steady_state)
         self.last = steady_state(
-            self.scenario, model, initial=self._start(depth), forward_differences=True
+            self.scenario, model, initial=self._start(model, depth), forward_differences=True
         )
         self._solutions.append(self.last)
         return self.last
