@@ -224,6 +224,7 @@ def _check(arguments) -> int:
         with time_limit(CHECK_TIME_LIMIT):
             scenario = load_scenario(arguments.deck)
             warnings = check_run_preconditions(scenario)
+        with time_limit(CHECK_TIME_LIMIT):  # the route's own budget (its depth range solves)
             warnings += check_route(scenario)
     except DeckError as error:
         print(error, file=sys.stderr)
