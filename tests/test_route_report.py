@@ -1,8 +1,8 @@
 """``ploughsim report`` on a route assessment's results folder: a self-contained HTML page
 whose summary, register, alignment chart and plan view hold the numbers of route.nc,
 register.csv and summary.json (read back and compared, not re-derived by the same code),
-with the CPTs' qc on the ground-unit panel. Without a browser (no Chromium on this
-machine: the drawing itself is test_report_browser.py's for runs and studies)."""
+with the CPTs' qc on the ground-unit panel; and drawn in headless Chromium where one is
+installed (test_report_browser.py's set-up)."""
 
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ import pytest
 import xarray as xr
 from route_decks import target_table, unit_table, write_deck
 from test_report import BUNDLE, URL, decoded, figures
+from test_report_browser import browser  # noqa: F401 (the fixture)
 
 from ploughsim.cli import main
 
@@ -114,3 +115,24 @@ def test_the_alignment_chart_and_plan_view_draw_route_nc(route_results):
 def test_report_refuses_a_route_folder_without_route_nc(tmp_path, capsys):
     assert main(["report", str(tmp_path)]) == 2
     assert "no such results file" in capsys.readouterr().err
+
+
+def test_the_route_report_draws_in_a_browser_offline(route_results, browser):  # noqa: F811
+    """Headless Chromium (skipped without one, as tests/test_report_browser.py): the page
+    loads offline with no console error and no outside request, and both plots are drawn:
+    the alignment chart's six panels with their traces, the plan view's stations."""
+    from test_report_browser import RENDERED, OpenedReport
+
+    opened = OpenedReport(browser, (route_results / "report.html").as_uri())
+    try:
+        for target in ("plot-alignment", "plot-route-plan"):
+            state = opened.page.locator(f"#{target}").evaluate(RENDERED)
+            assert state["width"] > 300 and state["height"] > 300, state
+            assert state["traces"] > 0 and state["drawn"] > 0, state
+        panels = opened.page.evaluate(
+            "() => document.querySelectorAll('#plot-alignment .cartesianlayer .subplot').length"
+        )
+        assert panels >= 6
+        assert opened.errors == [] and opened.outside == []
+    finally:
+        opened.close()
