@@ -60,22 +60,38 @@ def _line(figure, row, x, y, name, colour, dash=None, width=1.5, secondary=False
 
 
 def _band(figure, row, x, low, high, colour, name):
-    """A filled band between ``low`` and ``high`` (drawn as one closed polygon)."""
+    """A filled band between ``low`` and ``high``: one closed polygon per run of
+    stations where both are finite, the runs apart (a gap, NaN, between polygons), so
+    no fill joins across the stations without a steady state."""
+    finite = np.isfinite(low) & np.isfinite(high)
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], finite.astype(int), [0]])))
+    xs, ys = [], []
+    for start, end in edges.reshape(-1, 2):
+        part = slice(start, end)
+        xs += [x[part], x[part][::-1], [np.nan]]
+        ys += [low[part], high[part][::-1], [np.nan]]
+    if not xs:
+        return
     figure.add_trace(
         go.Scatter(
-            x=compact(np.concatenate([x, x[::-1]])),
-            y=compact(np.concatenate([low, high[::-1]])),
+            x=compact(np.concatenate(xs)),
+            y=compact(np.concatenate(ys)),
             name=name,
-            fill="toself",
             mode="none",
-            fillcolor=colour,
-            opacity=0.3,
+            fill="toself",
+            fillcolor=_transparent(colour, 0.3),
             legendgroup=str(row),
             hoverinfo="skip",
         ),
         row=row,
         col=1,
     )
+
+
+def _transparent(colour: str, alpha: float) -> str:
+    """``#rrggbb`` as an ``rgba()`` of opacity ``alpha``."""
+    red, green, blue = (int(colour[i : i + 2], 16) for i in (1, 3, 5))
+    return f"rgba({red},{green},{blue},{alpha})"
 
 
 def _units(figure, dataset: xr.Dataset, km: np.ndarray) -> None:
@@ -96,6 +112,7 @@ def _units(figure, dataset: xr.Dataset, km: np.ndarray) -> None:
             annotation_font_size=10,
             row=2,
             col=1,
+            exclude_empty_subplots=False,  # drawn before the panel's traces
         )
     multiplier = dataset["strength_multiplier"].sel(case="best").values
     _line(figure, 2, km, multiplier, "best-estimate multiplier", "#222")
@@ -115,7 +132,9 @@ def _units(figure, dataset: xr.Dataset, km: np.ndarray) -> None:
             secondary_y=True,
         )
         # sand and clay cones differ a hundredfold
-        figure.update_yaxes(type="log", title_text="CPT qc [MPa]", row=2, col=1, secondary_y=True)
+        figure.update_yaxes(
+            type="log", dtick=1, title_text="CPT qc [MPa]", row=2, col=1, secondary_y=True
+        )
 
 
 def _tow_force(figure, dataset: xr.Dataset, km: np.ndarray, label: str) -> None:
@@ -212,7 +231,9 @@ def alignment_figure(dataset: xr.Dataset) -> go.Figure:
     _line(figure, 5, km, best["speed"].values * 3600.0, "speed", COLOURS[1])
     hours = best["cumulative_time"].values / 3600.0
     _line(figure, 5, km, hours, "cumulative time", "#222", width=1.0, secondary=True)
-    figure.update_yaxes(title_text="cumulative time [h]", row=5, col=1, secondary_y=True)
+    figure.update_yaxes(
+        title_text="cumulative time [h]", rangemode="tozero", row=5, col=1, secondary_y=True
+    )
     _flags(figure, dataset, km)
     for row, title in enumerate(PANELS, start=1):
         figure.update_yaxes(title_text=title, row=row, col=1, secondary_y=False)
@@ -222,7 +243,7 @@ def alignment_figure(dataset: xr.Dataset) -> go.Figure:
         template=TEMPLATE,
         height=1500,
         legend={"orientation": "v", "x": 1.08, "y": 1.0, "yanchor": "top"},
-        margin={"r": 220},
+        margin={"l": 150, "r": 220},
     )
     return figure
 
@@ -265,7 +286,14 @@ def plan_figure(dataset: xr.Dataset) -> go.Figure:
             showlegend=False,
         )
     )
-    figure.update_xaxes(title_text="easting [m]")
-    figure.update_yaxes(title_text="northing [m]", scaleanchor="x", scaleratio=1.0)
-    figure.update_layout(template=TEMPLATE, height=650, showlegend=False)
+    # survey coordinates in whole metres, not powers of ten
+    figure.update_xaxes(title_text="easting [m]", tickformat="d", exponentformat="none")
+    figure.update_yaxes(
+        title_text="northing [m]",
+        scaleanchor="x",
+        scaleratio=1.0,
+        tickformat="d",
+        exponentformat="none",
+    )
+    figure.update_layout(template=TEMPLATE, height=650, showlegend=False, margin={"l": 100})
     return figure
