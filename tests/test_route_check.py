@@ -11,6 +11,7 @@ import json
 import numpy as np
 import pytest
 from route_decks import target_table, unit_table, write_deck
+from test_route_assessment import _ags_at
 
 from ploughsim.cli import main
 from ploughsim.route_assessment.geometry import read_route
@@ -73,6 +74,9 @@ def _files(tmp_path, case: str) -> tuple[str, str, str]:
             "x,y,z\n" + "".join(f"{x},{y},-1\n" for x in (0, 100, 200) for y in (-50, 0, 50))
         )
         seabed = '[seabed.bathymetry]\nfile = "bathy.csv"\n'
+    elif case == "cpt_off_route":  # an AGS4 location 400 m north of the route
+        _ags_at(tmp_path / "site.ags", easting=500150.0, northing=5800400.0)
+        extra = '[[route.cpts]]\nfile = "site.ags"\n'
     elif case == "cpt_missing":
         extra = '[[route.cpts]]\nfile = "cpt.csv"\nkp = 100\n'
     elif case == "cpt_empty":
@@ -113,6 +117,7 @@ REFUSED = [
     ("unit_off_route", "route.units[0].start_kp", "must lie on the route"),
     ("targets_short", "route.targets", "whole route"),
     ("off_bathymetry", "route.geometry", "bathymetry grid"),
+    ("cpt_off_route", "route.cpts[0].file", "off the route"),
     ("cpt_missing", "route.cpts[0].file", "cpt.csv"),
     ("cpt_empty", "route.cpts[0].file", "empty"),
     ("cpt_beyond_route", "route.cpts[0].kp", "must lie on the route"),
