@@ -215,13 +215,17 @@ def _check(arguments) -> int:
     from ploughsim.depth_range import steady_failure_message
     from ploughsim.model.slope_check import slope_warnings
     from ploughsim.preconditions import CheckTimeout, check_run_preconditions, time_limit
+    from ploughsim.route_assessment.cli import check_route
     from ploughsim.steady import SteadyStateError
 
-    # the same validations as run before its first step, so that valid means runnable
+    # the same validations as run before its first step (and, for a deck with a route to
+    # assess, as route before its first solve), so that valid means runnable
     try:
         with time_limit(CHECK_TIME_LIMIT):
             scenario = load_scenario(arguments.deck)
             warnings = check_run_preconditions(scenario)
+        with time_limit(CHECK_TIME_LIMIT):  # the route's own budget (its depth range solves)
+            warnings += check_route(scenario)
     except DeckError as error:
         print(error, file=sys.stderr)
         return EXIT_DECK_ERROR
@@ -375,9 +379,14 @@ def main(argv: list[str] | None = None) -> int:
     )
     run.set_defaults(handler=_run)
     report = commands.add_parser(
-        "report", help="write a self-contained HTML report of a run's or a study's results"
+        "report",
+        help="write a self-contained HTML report of a run's, a study's or a route's results",
     )
-    report.add_argument("results", help="results.nc of a run or sweep.nc of a study")
+    report.add_argument(
+        "results",
+        help="results.nc of a run, sweep.nc of a study, or route.nc of a route assessment "
+        "(or its folder)",
+    )
     report.add_argument("--out", help="HTML file (default: report.html beside the results)")
     report.set_defaults(handler=_report)
     check = commands.add_parser("check", help="validate a deck only")

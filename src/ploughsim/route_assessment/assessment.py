@@ -46,7 +46,7 @@ UNITS = {
     "skid_normal_force_starboard": ("N", "starboard skid normal force"),
     "heel_normal_force": ("N", "heel normal force"),
     "pitch": ("rad", "pitch, nose up positive"),
-    "roll": ("rad", "roll"),
+    "roll": ("rad", "roll, port side up positive"),
     "depth_of_lowering": ("m", "achieved depth of lowering below the DoL reference"),
     "margin": ("m", "achieved DoL minus target DoL"),
     "meets_target": ("1", "1 where the target DoL is met"),
@@ -125,6 +125,18 @@ def _station_variables(problem: RouteProblem) -> dict:
         ),
         "data_confidence": (("kp",), confidence.astype(str), {"long_name": "data confidence"}),
     }
+
+
+def _cpt_attributes(problem: RouteProblem) -> dict:
+    """``cpt_kp`` [m] and ``cpt_mean_qc`` [Pa], the mean cone resistance of each CPT
+    over 0 to the deepest target DoL (the alignment chart's markers); none without CPTs."""
+    deepest = float(np.max(problem.target))
+    kp, qc = [], []
+    for cpt in problem.ground.cpts:
+        inside = cpt.profile.depth <= max(deepest, float(cpt.profile.depth[0]))
+        kp.append(float(cpt.kp))
+        qc.append(float(np.mean(cpt.profile.qc[inside])))
+    return {"cpt_kp": np.array(kp), "cpt_mean_qc": np.array(qc)} if kp else {}
 
 
 def route_dataset(
@@ -215,6 +227,7 @@ def route_dataset(
         "solved_nodes": nodes,
         "table_seconds": seconds,
         "dol_reference": deck.route.dol_reference,
+        **_cpt_attributes(problem),
     }
     return xr.Dataset(variables, coords=coordinates, attrs=attributes)
 
