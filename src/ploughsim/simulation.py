@@ -17,6 +17,7 @@ from tqdm.auto import tqdm
 from ploughsim.build.plough_model import record_interval
 from ploughsim.closed_loop import ClosedLoop
 from ploughsim.cosimulation.compiled_loop import compiled_loop_applies, run_compiled_loop
+from ploughsim.cosimulation.exudyn_loop import exudyn_loop_applies, run_exudyn_loop
 from ploughsim.cosimulation.recorder import INTERRUPTED, Recorder
 from ploughsim.cosimulation.run_start import prepare_run_start
 from ploughsim.cosimulation.settings import CoSimulationSettings
@@ -107,6 +108,8 @@ def simulate(
     try:
         if compiled_loop_applies(engine, step):  # Python only at the recorded instants
             failure = run_compiled_loop(engine, recorder)
+        elif exudyn_loop_applies(engine, step):  # the same, around Exudyn's own steps
+            failure = run_exudyn_loop(engine, recorder)
         else:
             failure = engine.run(recorder)
         if recorder.output_error is not None:

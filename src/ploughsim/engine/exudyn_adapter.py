@@ -29,6 +29,7 @@ from exudyn.utilities import (
     ObjectConnectorRigidBodySpringDamper,
     ObjectConnectorSpringDamper,
     ObjectConnectorTorsionalSpringDamper,
+    ObjectGenericODE2,
     ObjectGround,
     ObjectJointGeneric,
     ObjectJointRevoluteZ,
@@ -49,6 +50,11 @@ _HINGE_AXIS = rotation_x(-np.pi / 2.0)
 # Python force laws building their small arrays, known and measured (benchmarks/speed.py),
 # so the warning says nothing a user can act on.
 exudyn.solver.solverCheckMemoryAllocationsThreshold = float("inf")  # its only switch
+
+#: False gives every model the per-element Python user functions (one per shoe, the heel
+#: and share, the towline and each pitch stop), the path every model without compiled laws
+#: takes; tests compare the two.
+BULK_LOADS = True
 
 #: Translational stiffness of a bushing hinge [N/m]: 0.1 mm at 1 MN, below every position
 #: tolerance of the outputs. With a body of 10 t its mode is at about 160 Hz, above what a
@@ -135,6 +141,17 @@ class LastEvaluations:
         return load if same else None
 
 
+def bulk_loads_apply(model, floor) -> bool:
+    """Whether a model's loads can be one compiled user function (:data:`BULK_LOADS`):
+    every law compiled and the heel on a cut trench profile."""
+    # imported here: the compiled engine's package imports this module
+    from ploughsim.engine.reduced.plough_loads import compiled_case
+    from ploughsim.model.trench import TrenchProfile
+
+    trench = getattr(floor, "__self__", None)
+    return BULK_LOADS and isinstance(trench, TrenchProfile) and compiled_case(model)
+
+
 def _body_load_function(evaluate: Callable, name=None, last: LastEvaluations | None = None):
     """Wrap an element's ``evaluate(position, rotation, velocity, angular_velocity)``."""
 
@@ -192,6 +209,8 @@ class ExudynPlough(EngineInputs):
 
         super().__init__(model, settings, vessel_start, depth_cylinder_commands, vessel_motion)
         self.last_evaluations = LastEvaluations()
+        #: the loads function of the bulk path (:meth:`add_loads`), or None
+        self.node_loads = None
         geometry = model.geometry
         self.system_container = exu.SystemContainer()
         mbs = self.mbs = self.system_container.AddSystem()
@@ -223,6 +242,10 @@ class ExudynPlough(EngineInputs):
             )
             self.bodies.append(body)
             self.nodes.append(mbs.GetObject(body)["nodeNumber"])
+        self.reference = np.concatenate(
+            [mbs.GetNodeParameter(node, "referenceCoordinates") for node in self.nodes]
+        )
+        self.bulk = bulk_loads_apply(model, floor)
         body, frame, arm_port, arm_starboard, *shoes = self.bodies
         rigid_marker, point_marker = self.rigid_marker, self.point_marker
 
@@ -272,6 +295,10 @@ class ExudynPlough(EngineInputs):
 
         self.add_loads(start, floor)
         mbs.Assemble()
+        # the nodes' coordinates in the system vectors (read in bulk by :meth:`state`)
+        self._coordinate_indices = np.concatenate(
+            [mbs.GetNodeODE2Index(node) + np.arange(7) for node in self.nodes]
+        )
 
     def add_hinge(self, markers: list[int]) -> int:
         """A hinge about the markers' common z axis: a revolute joint, or a stiff bushing.
@@ -327,6 +354,9 @@ class ExudynPlough(EngineInputs):
         floor
             Trench floor elevation function ``floor(x, y)`` used by the heel contact.
         """
+        if self.bulk:
+            self._add_node_loads(floor)
+            return
         mbs, model, geometry = self.mbs, self.model, self.model.geometry
         body, shoes = self.bodies[0], self.bodies[4:]
         ground_rigid, ground_point = self.ground_rigid, self.ground_point
@@ -373,6 +403,25 @@ class ExudynPlough(EngineInputs):
             )
         )
 
+    def _add_node_loads(self, floor) -> None:
+        """Every force law in one user function, on one ``ObjectGenericODE2`` over the six
+        nodes (:class:`ploughsim.engine.exudyn_loads.NodeLoads`): one Python call per
+        residual evaluation, into the compiled load kernel, instead of six."""
+        # imported here: the compiled engine's package imports this module
+        from ploughsim.engine.exudyn_loads import NodeLoads
+        from ploughsim.engine.reduced.evaluations import CompiledEvaluations
+
+        self.node_loads = NodeLoads(self.model, self, floor.__self__, self.reference)
+        self.last_evaluations = CompiledEvaluations()
+        size = self.reference.size
+        self.mbs.AddObject(
+            ObjectGenericODE2(
+                nodeNumbers=self.nodes,
+                massMatrix=np.zeros((size, size)),  # the bodies carry the mass
+                forceUserFunction=self.node_loads,
+            )
+        )
+
     def _add_shoe_pin(self, arm, shoe, pin, rigid_marker) -> int:
         """The shoe's pin on its arm: a revolute joint with pitch stops, or a rigid mount.
 
@@ -386,6 +435,8 @@ class ExudynPlough(EngineInputs):
                 ObjectJointGeneric(markerNumbers=markers, constrainedAxes=[1, 1, 1, 1, 1, 1])
             )
         joint = self.add_hinge(markers)
+        if self.bulk:  # the stops are in the one loads function
+            return joint
 
         def stop_torque(mbs, t, item, rotation, angular_velocity, *unused):
             # Exudyn's torsional spring torque is the restoring k * rotation convention:
@@ -419,20 +470,36 @@ class ExudynPlough(EngineInputs):
         """Time of the state currently held by the engine [s]."""
         return float(self.mbs.systemData.GetTime(exu.ConfigurationType.Current))
 
+    def node_coordinates(self) -> tuple[np.ndarray, np.ndarray]:
+        """The six nodes' current displacement coordinates and their rates (42,) each
+        (position, then Euler parameters, per body; add :attr:`reference` for the total)."""
+        data, indices = self.mbs.systemData, self._coordinate_indices
+        return data.GetODE2Coordinates()[indices], data.GetODE2Coordinates_t()[indices]
+
     def state(self, time: float) -> EngineState:
-        """Read the current state of every body from the engine."""
+        """Read the current state of every body from the engine.
+
+        The nodes' coordinates are read in two calls and turned into poses and motions in
+        compiled code (:func:`ploughsim.engine.exudyn_loads.node_states`, Exudyn's own
+        formulas); on the bulk path the same call gives the laws' element outputs at the
+        state, which the recorder takes (``last_evaluations``).
+        """
+        from ploughsim.engine.exudyn_loads import node_states
+
         mbs = self.mbs
         output = exu.OutputVariableType
-        poses, motions = [], []
-        for node in self.nodes:
-            rotation = np.asarray(mbs.GetNodeOutput(node, output.RotationMatrix)).reshape(3, 3)
-            poses.append(Pose(np.asarray(mbs.GetNodeOutput(node, output.Position)), rotation))
-            motions.append(
-                BodyMotion(
-                    np.asarray(mbs.GetNodeOutput(node, output.Velocity)),
-                    np.asarray(mbs.GetNodeOutput(node, output.AngularVelocity)),
-                )
+        coordinates, rates = self.node_coordinates()
+        if self.node_loads is not None:
+            positions, rotations, velocities, angular_velocities, elements = (
+                self.node_loads.elements_at(coordinates, rates, time)
             )
+            self.last_evaluations.update(elements, positions, velocities)
+        else:
+            positions, rotations, velocities, angular_velocities = node_states(
+                coordinates, rates, self.reference
+            )
+        poses = [Pose(positions[b], rotations[b]) for b in range(6)]
+        motions = [BodyMotion(velocities[b], angular_velocities[b]) for b in range(6)]
         hinge_world = np.array(
             [
                 poses[1].rotation
@@ -454,11 +521,18 @@ class ExudynPlough(EngineInputs):
         )
         return EngineState(time, configuration, motions, hinge_world, pin_world)
 
-    def run(self, on_step: Callable[[EngineState], bool] | None) -> str | None:
+    def run(
+        self,
+        on_step: Callable[[EngineState], bool] | None,
+        between: Callable[[float], bool] | None = None,
+    ) -> str | None:
         """Integrate to the end time, calling ``on_step`` before every step.
 
         ``on_step`` returns False to stop the run early; None runs no Python between
-        steps at all (the engine's own floor, benchmarks/speed.py). Returns None when the
+        steps at all (the engine's own floor, benchmarks/speed.py). ``between(time)``,
+        if given, is called first with the time of the state [s]: True means it did that
+        step's co-simulation itself (from :meth:`node_coordinates`), and ``on_step`` is
+        not called (:mod:`ploughsim.cosimulation.exudyn_loop`). Returns None when the
         run completed or was stopped by ``on_step``, or the engine's failure message.
         """
         settings = self.settings
@@ -483,7 +557,10 @@ class ExudynPlough(EngineInputs):
             # The engine passes the end time of the step about to be taken; the state
             # read here is still that of the step's start (verified: tow tension from
             # the vessel position at t - h matches the steady state exactly).
-            return bool(on_step(self.state(t - settings.time_step)))
+            time = t - settings.time_step
+            if between is not None and between(time):
+                return True
+            return bool(on_step(self.state(time)))
 
         if on_step is not None:
             self.mbs.SetPreStepUserFunction(pre_step)
