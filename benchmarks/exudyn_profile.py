@@ -42,11 +42,11 @@ def timed(name: str, function):
     """``function`` wrapped to add its wall time and calls to ``TIMES[name]``, ``COUNTS``."""
 
     def wrapper(*arguments, **keywords):
-        start = time.perf_counter()
+        start = time.process_time()
         try:
             return function(*arguments, **keywords)
         finally:
-            TIMES[name] += time.perf_counter() - start
+            TIMES[name] += time.process_time() - start
             COUNTS[name] += 1
 
     return wrapper
@@ -93,11 +93,11 @@ def install() -> None:
 
     def timed_solve(mbs, simulation, *arguments, **keywords):
         simulation.displayComputationTime = True  # switches Exudyn's timers on
-        start = time.perf_counter()
+        start = time.process_time()
         try:
             return solve(mbs, simulation, *arguments, **keywords)
         finally:
-            TIMES["solve (wall)"] += time.perf_counter() - start
+            TIMES["solve (wall)"] += time.process_time() - start
             SOLVERS.append(mbs.sys["dynamicSolver"])
 
     exudyn.MainSystem.SolveDynamic = timed_solve
@@ -134,9 +134,9 @@ def main(case: str = "sandwaves", duration: float = 30.0, step_ms: float = 20.0,
     install()
     one, five, _ = os.getloadavg()
     print(f"{name}, {duration:g} s at {step_ms:g} ms, {hinges} hinges; load {one:.2f} {five:.2f}")
-    start = time.perf_counter()
+    start = time.process_time()
     results = ploughsim.simulate(scenario)
-    wall = time.perf_counter() - start
+    wall = time.process_time() - start
     solver = SOLVERS[-1]
     steps = solver.it.currentStepIndex
     iterations = solver.it.newtonStepsCount

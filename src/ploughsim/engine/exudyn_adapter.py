@@ -414,11 +414,13 @@ class ExudynPlough(EngineInputs):
         self.node_loads = NodeLoads(self.model, self, floor.__self__, self.reference)
         self.last_evaluations = CompiledEvaluations()
         size = self.reference.size
+        # the bodies carry the mass: an empty sparse matrix (a dense one of zeros is added
+        # into the system's at every evaluation)
+        no_mass = exu.MatrixContainer()
+        no_mass.Initialize(size, size, useDenseMatrix=False)
         self.mbs.AddObject(
             ObjectGenericODE2(
-                nodeNumbers=self.nodes,
-                massMatrix=np.zeros((size, size)),  # the bodies carry the mass
-                forceUserFunction=self.node_loads,
+                nodeNumbers=self.nodes, massMatrix=no_mass, forceUserFunction=self.node_loads
             )
         )
 
