@@ -101,8 +101,10 @@ def generalised_forces(force, torque, coordinates, reference):
 
 
 @compiled
-def node_loads(coordinates, rates, reference, constants, inputs):
-    """Generalised forces (42,) of every law on the six nodes at one state.
+def node_kernel(coordinates, rates, reference, constants, inputs):
+    """The load kernel at the nodes' state: the bodies' states (:func:`node_states`), the
+    force (6, 3) and torque (6, 3) on every body and the elements' outputs (4, 14) of
+    :func:`~ploughsim.engine.reduced.plough_loads.plough_loads`.
 
     Parameters
     ----------
@@ -121,7 +123,7 @@ def node_loads(coordinates, rates, reference, constants, inputs):
     )
     model_arrays, laws, terrain = constants
     trench, count, slope, commands, line, vessel_position, vessel_velocity = inputs
-    force, torque, _ = plough_loads(
+    force, torque, elements = plough_loads(
         positions,
         rotations,
         velocities,
@@ -137,36 +139,15 @@ def node_loads(coordinates, rates, reference, constants, inputs):
         vessel_position,
         vessel_velocity,
     )
-    return generalised_forces(force, torque, coordinates, reference)
+    return positions, rotations, velocities, angular_velocities, force, torque, elements
 
 
 @compiled
-def node_elements(coordinates, rates, reference, constants, inputs):
-    """The bodies' states (:func:`node_states`) and the load kernel's element outputs
-    (4, 14) at them: the shoes', the heel's and the share's, as
-    :func:`~ploughsim.engine.reduced.plough_loads.plough_loads` gives them."""
-    positions, rotations, velocities, angular_velocities = node_states(
-        coordinates, rates, reference
-    )
-    model_arrays, laws, terrain = constants
-    trench, count, slope, commands, line, vessel_position, vessel_velocity = inputs
-    _, _, elements = plough_loads(
-        positions,
-        rotations,
-        velocities,
-        angular_velocities,
-        model_arrays,
-        laws,
-        terrain,
-        trench,
-        count,
-        slope,
-        commands,
-        line,
-        vessel_position,
-        vessel_velocity,
-    )
-    return positions, rotations, velocities, angular_velocities, elements
+def node_loads(coordinates, rates, reference, constants, inputs):
+    """Generalised forces (42,) of every law on the six nodes at one state
+    (:func:`node_kernel`'s loads through :func:`generalised_forces`)."""
+    kernel = node_kernel(coordinates, rates, reference, constants, inputs)
+    return generalised_forces(kernel[4], kernel[5], coordinates, reference)
 
 
 class NodeLoads:
@@ -223,26 +204,32 @@ class NodeLoads:
         self._inputs: tuple | None = None
 
     def inputs(self, time: float) -> tuple:
-        """The per-step inputs of :func:`node_loads` at ``time`` [s]."""
-        trench, line, engine = self._trench, self._model.towline, self._engine
-        vessel_position, vessel_velocity = engine.vessel_motion(time)
-        return (
-            trench.columns,
-            trench.count,
-            float(trench.slope),
-            np.array([*engine.depth_cylinder_commands, *engine.steering_cylinder_commands]),
-            np.array([line.stiffness, line.unstretched_length, line.damping, line.payout_rate]),
-            np.asarray(vessel_position, dtype=float),
-            np.asarray(vessel_velocity, dtype=float),
-        )
+        """The per-step inputs of :func:`node_kernel` at ``time`` [s]: those the last
+        evaluation at that time used (the state between two steps is at the last step's
+        end time, so it sees the trench, line and commands its step saw), else new."""
+        if time != self._time:
+            trench, line, engine = self._trench, self._model.towline, self._engine
+            vessel_position, vessel_velocity = engine.vessel_motion(time)
+            self._inputs = (
+                trench.columns,
+                trench.count,
+                float(trench.slope),
+                np.array([*engine.depth_cylinder_commands, *engine.steering_cylinder_commands]),
+                np.array([line.stiffness, line.unstretched_length, line.damping, line.payout_rate]),
+                np.asarray(vessel_position, dtype=float),
+                np.asarray(vessel_velocity, dtype=float),
+            )
+            self._time = time
+        return self._inputs
 
     def __call__(self, mbs, time, item, coordinates, rates):
-        if time != self._time:
-            self._inputs, self._time = self.inputs(time), time
+        inputs = self.inputs(time)
         return node_loads(
-            np.array(coordinates), np.array(rates), self.reference, self.constants, self._inputs
+            np.array(coordinates), np.array(rates), self.reference, self.constants, inputs
         )
 
     def elements_at(self, coordinates, rates, time: float) -> tuple:
-        """:func:`node_elements` at the nodes' state at ``time`` [s]."""
-        return node_elements(coordinates, rates, self.reference, self.constants, self.inputs(time))
+        """The bodies' states (:func:`node_states`) and the kernel's element outputs
+        (4, 14) at the nodes' state at ``time`` [s]."""
+        kernel = node_kernel(coordinates, rates, self.reference, self.constants, self.inputs(time))
+        return (*kernel[:4], kernel[6])

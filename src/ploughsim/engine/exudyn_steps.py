@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ploughsim.engine.exudyn_loads import node_states
+from ploughsim.engine.exudyn_loads import node_kernel
 from ploughsim.engine.reduced.co_simulated_steps import HEIGHT as TRACK_HEIGHT
 from ploughsim.engine.reduced.co_simulated_steps import (
     SPEED,
@@ -36,7 +36,6 @@ from ploughsim.engine.reduced.co_simulated_steps import (
     audit_powers,
 )
 from ploughsim.engine.reduced.compiled import compiled
-from ploughsim.engine.reduced.plough_loads import plough_loads
 from ploughsim.laws.terrain import terrain_point
 
 
@@ -78,27 +77,11 @@ def co_simulated_node_step(
         As for :func:`~ploughsim.engine.reduced.co_simulated_steps.co_simulated_steps`,
         updated here.
     """
-    positions, rotations, velocities, angular_velocities = node_states(
-        coordinates, rates, reference
+    positions, rotations, velocities, angular_velocities, _, _, elements = node_kernel(
+        coordinates, rates, reference, constants, inputs
     )
-    model_arrays, zeroed_laws, terrain = constants
-    trench, count, slope, commands, line, load_vessel_position, load_vessel_velocity = inputs
-    _, _, elements = plough_loads(
-        positions,
-        rotations,
-        velocities,
-        angular_velocities,
-        model_arrays,
-        zeroed_laws,
-        terrain,
-        trench,
-        count,
-        slope,
-        commands,
-        line,
-        load_vessel_position,
-        load_vessel_velocity,
-    )
+    model_arrays, terrain = constants[0], constants[2]
+    trench, commands, line = inputs[0], inputs[3], inputs[4]
     if _needs_python(positions, rotations, velocities, elements, checks):
         return False
     x_column, z_column, y_column, cross_column = trench
