@@ -10,10 +10,11 @@ iterations and Jacobians, and its timers the C++ split. The engine's C++ time is
 solve's wall time less the Python it called. The timers add about 0.3 us a call.
 
     NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/exudyn_profile.py \
-        [case] [seconds] [step_ms] [hinges]
+        [case] [seconds] [step_ms] [hinges] [per-element]
 
 ``case`` is ``flat`` or ``sandwaves`` (default), ``seconds`` 30, ``step_ms`` 20, ``hinges``
-``bushing``.
+``bushing``; a fifth argument ``per-element`` profiles the per-element path (one Python
+user function per element, the co-simulation in Python every step) instead.
 """
 
 from __future__ import annotations
@@ -92,7 +93,7 @@ def install() -> None:
     solve = exudyn.MainSystem.SolveDynamic
 
     def timed_solve(mbs, simulation, *arguments, **keywords):
-        simulation.displayComputationTime = True  # switches Exudyn's timers on
+        simulation.show.computationTime = True  # switches Exudyn's timers on
         start = time.process_time()
         try:
             return solve(mbs, simulation, *arguments, **keywords)
@@ -119,7 +120,8 @@ def install() -> None:
 
 
 def main(case: str = "sandwaves", duration: float = 30.0, step_ms: float = 20.0,
-         hinges: str = "bushing") -> None:  # fmt: skip
+         hinges: str = "bushing", per_element: bool = False) -> None:  # fmt: skip
+    adapter.BULK_LOADS = exudyn_loop.ENABLED = not per_element
     name = {"flat": "flat sand"}.get(case, case)
     deck, changes = CASES[name]
     scenario = ploughsim.load_scenario(deck).with_changes(
@@ -133,7 +135,11 @@ def main(case: str = "sandwaves", duration: float = 30.0, step_ms: float = 20.0,
     ploughsim.simulate(scenario.with_changes({"solver.duration": 0.1}))  # caches warm
     install()
     one, five, _ = os.getloadavg()
-    print(f"{name}, {duration:g} s at {step_ms:g} ms, {hinges} hinges; load {one:.2f} {five:.2f}")
+    path = "per-element path" if per_element else "bulk path"
+    print(
+        f"{name}, {duration:g} s at {step_ms:g} ms, {hinges} hinges, {path}; "
+        f"load {one:.2f} {five:.2f}"
+    )
     start = time.process_time()
     results = ploughsim.simulate(scenario)
     wall = time.process_time() - start
@@ -185,4 +191,5 @@ if __name__ == "__main__":
         float(arguments[1]) if len(arguments) > 1 else 30.0,
         float(arguments[2]) if len(arguments) > 2 else 20.0,
         arguments[3] if len(arguments) > 3 else "bushing",
+        len(arguments) > 4 and arguments[4] == "per-element",
     )
