@@ -196,3 +196,29 @@ def test_the_compiled_co_simulation_is_taken_only_where_it_applies(monkeypatch, 
     scenario = ploughsim.load_scenario(EXAMPLES / deck).with_changes({"solver.duration": 0.2})
     ploughsim.simulate(scenario)
     assert engines == [False]
+
+
+def test_a_full_trench_buffer_is_taken_by_python_and_the_run_stays_the_same(monkeypatch):
+    # a 16-station buffer fills every 16 steps: Python grows it (new arrays) between rows
+    from ploughsim.model.trench import TrenchProfile
+
+    defaults = list(TrenchProfile.__init__.__defaults__)
+    defaults[0] = 16  # capacity
+    monkeypatch.setattr(TrenchProfile.__init__, "__defaults__", tuple(defaults))
+    taken = {"compiled": 0}
+    original = exudyn_loop.CompiledBetweenRows.__call__
+
+    def counted(self, time):
+        handled = original(self, time)
+        taken["compiled"] += bool(handled)
+        return handled
+
+    monkeypatch.setattr(exudyn_loop.CompiledBetweenRows, "__call__", counted)
+    fast = _sandwaves(monkeypatch, True, True)
+    python = _sandwaves(monkeypatch, True, False)
+    unrecorded = 300 - (fast.sizes["time"] - 1)
+    assert 0 < taken["compiled"] < unrecorded  # Python took the full-buffer states
+    for name in python.data_vars:
+        expected = python[name].values
+        if np.issubdtype(expected.dtype, np.number):
+            np.testing.assert_array_equal(fast[name].values, expected, err_msg=name)

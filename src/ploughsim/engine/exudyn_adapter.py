@@ -6,6 +6,12 @@ pitch stops), the cylinders and the force elements from a
 solution, integrates with implicit generalised-alpha, and hands each step's state to a
 callback.
 
+The force laws enter in one of two ways (docs/engine.md, "The Exudyn path"): where every
+law has a compiled form, one ``ObjectGenericODE2`` on the six nodes whose user function
+calls the compiled load kernel (:mod:`ploughsim.engine.exudyn_loads`), one Python call per
+residual evaluation; otherwise one Python user function per element (shoes, heel and
+share, towline, pitch stops).
+
 Engine conventions verified for Exudyn 1.13 (end to end by tests/test_statics.py, whose
 settled time-domain run must match the closed-form statics):
 a connector user function returns the force the connector applies to its *first*
