@@ -159,7 +159,8 @@ def test_one_loads_function_runs_as_one_user_function_per_element(monkeypatch):
         assert difference <= 1e-7 * scale, (name, difference / scale)
 
 
-def test_compiled_co_simulation_between_rows_is_the_python_one_bitwise(monkeypatch):
+def _count_compiled_steps(monkeypatch) -> dict:
+    """A counter of the steps whose co-simulation ran compiled (``["compiled"]``)."""
     taken = {"compiled": 0}
     original = exudyn_loop.CompiledBetweenRows.__call__
 
@@ -169,16 +170,25 @@ def test_compiled_co_simulation_between_rows_is_the_python_one_bitwise(monkeypat
         return handled
 
     monkeypatch.setattr(exudyn_loop.CompiledBetweenRows, "__call__", counted)
+    return taken
+
+
+def _assert_bitwise_equal(fast, python) -> None:
+    for name in python.data_vars:
+        expected = python[name].values
+        if np.issubdtype(expected.dtype, np.number):
+            np.testing.assert_array_equal(fast[name].values, expected, err_msg=name)
+
+
+def test_compiled_co_simulation_between_rows_is_the_python_one_bitwise(monkeypatch):
+    taken = _count_compiled_steps(monkeypatch)
     fast = _sandwaves(monkeypatch, True, True)
     steps = 300  # 3 s at the example's 10 ms
     rows = fast.sizes["time"]
     assert taken["compiled"] == steps - (rows - 1)  # every unrecorded step ran compiled
     python = _sandwaves(monkeypatch, True, False)
     assert taken["compiled"] == steps - (rows - 1)  # and none in the Python run
-    for name in python.data_vars:
-        expected = python[name].values
-        if np.issubdtype(expected.dtype, np.number):
-            np.testing.assert_array_equal(fast[name].values, expected, err_msg=name)
+    _assert_bitwise_equal(fast, python)
 
 
 @pytest.mark.parametrize("kind", ["controller", "per-element"])
@@ -205,20 +215,9 @@ def test_a_full_trench_buffer_is_taken_by_python_and_the_run_stays_the_same(monk
     defaults = list(TrenchProfile.__init__.__defaults__)
     defaults[0] = 16  # capacity
     monkeypatch.setattr(TrenchProfile.__init__, "__defaults__", tuple(defaults))
-    taken = {"compiled": 0}
-    original = exudyn_loop.CompiledBetweenRows.__call__
-
-    def counted(self, time):
-        handled = original(self, time)
-        taken["compiled"] += bool(handled)
-        return handled
-
-    monkeypatch.setattr(exudyn_loop.CompiledBetweenRows, "__call__", counted)
+    taken = _count_compiled_steps(monkeypatch)
     fast = _sandwaves(monkeypatch, True, True)
     python = _sandwaves(monkeypatch, True, False)
     unrecorded = 300 - (fast.sizes["time"] - 1)
     assert 0 < taken["compiled"] < unrecorded  # Python took the full-buffer states
-    for name in python.data_vars:
-        expected = python[name].values
-        if np.issubdtype(expected.dtype, np.number):
-            np.testing.assert_array_equal(fast[name].values, expected, err_msg=name)
+    _assert_bitwise_equal(fast, python)
