@@ -129,14 +129,18 @@ def build_plough_model(scenario: Scenario) -> PloughModel:
         dynamic_line=build_dynamic_line(deck, base_directory),
         towing_limits=build_towing_limits(deck),
     )
-    check_reachable(model)
-    check_target_schedule(model.depth_control, model.reachable_depths())
+    reachable = model.reachable_depths()  # 2401 arm poses: once per build
+    check_reachable(model, reachable)
+    check_target_schedule(model.depth_control, reachable)
     return model
 
 
-def check_reachable(model: PloughModel) -> None:
-    """Refuse a target depth the skid geometry and cylinder stroke cannot reach."""
-    shallow, deep = model.reachable_depths()
+def check_reachable(model: PloughModel, reachable: tuple[float, float] | None = None) -> None:
+    """Refuse a target depth the skid geometry and cylinder stroke cannot reach.
+
+    ``reachable`` is ``model.reachable_depths()`` when the caller has it already [m].
+    """
+    shallow, deep = model.reachable_depths() if reachable is None else reachable
     target = model.control.target_depth
     if math.isnan(shallow):  # no arm pose at all: the pins, not the depth, are wrong
         raise DeckError(
