@@ -103,6 +103,11 @@ class EngineSettings:
                     f" ({BUSHING_STIFFNESS:g} N/m, {BUSHING_ROTATIONAL_STIFFNESS:g} N m/rad)"
                 ),
                 "skid_shoes": "on revolute pins with penalty pitch stops, or rigid joints",
+                "force_laws": (
+                    "one compiled user function for every law (ObjectGenericODE2 on the "
+                    "body nodes) where every law is compiled, else one Python user "
+                    "function per element"
+                ),
             }
         )
 
