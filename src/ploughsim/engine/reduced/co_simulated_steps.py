@@ -148,6 +148,112 @@ def _needs_python(positions, rotations, velocities, elements, checks) -> bool:
 
 
 @compiled
+def co_simulate_state(
+    system,
+    trench_columns,
+    trench_count,
+    commands,
+    line,
+    kinematics,
+    elements,
+    vessel,
+    works,
+    last_powers,
+    last_power_time,
+    checks,
+    time,
+    step,
+):
+    """The co-simulation of the state at ``time`` [s] (steps 1-4 and 6 of the module
+    docstring) for both engines' fast paths: whether it was taken, and the tow point's
+    position and velocity.
+
+    The compiled engine (:func:`co_simulated_steps`) and the Exudyn engine
+    (:func:`ploughsim.engine.exudyn_steps.co_simulated_node_step`) call it, so the run
+    checks, the trench, the tow point and the energy audit between Python instants have
+    one implementation.
+
+    Parameters
+    ----------
+    system
+        The compiled engine's constant tuple; only its model arrays [8], laws [9] and
+        terrain [10] are read.
+    trench_columns, trench_count
+        As for :func:`co_simulated_steps`; the trench is extended here.
+    commands, line
+        Depth and steering cylinder commands [m]; the line (``LINE_*``).
+    kinematics
+        The tree kinematics at the state (positions, rotations, -, velocities, angular
+        velocities, -), :func:`ploughsim.engine.reduced.equations.tree_kinematics` order.
+    elements
+        The load kernel's outputs at the state.
+    vessel, works, last_powers, last_power_time, checks
+        As for :func:`co_simulated_steps`; the tow point, the works and the last powers
+        are moved on to ``time`` here.
+    step
+        The time step [s] (the bollard-pull drive's speed for the coming step).
+
+    Returns
+    -------
+    tuple
+        (False, -, -) if Python must take this state (a check or the first ride-out
+        fires, the trench buffer is full, a new bollard-pull episode starts), nothing
+        of the co-simulation changed but a trench station ahead; else (True, tow point
+        position [m] (3,), velocity [m/s] (3,)) at ``time``.
+    """
+    positions, rotations, _, velocities, angular_velocities, _ = kinematics
+    if _needs_python(positions, rotations, velocities, elements, checks):
+        return False, np.empty(3), np.empty(3)
+    x_column, z_column, y_column, cross_column = trench_columns
+    tip = positions[0]
+    last = trench_count[0] - 1
+    if tip[0] > x_column[last]:
+        if last + 1 == x_column.shape[0]:  # the profile makes room in Python
+            return False, np.empty(3), np.empty(3)
+        x_column[last + 1], z_column[last + 1] = tip[0], tip[2]
+        y_column[last + 1] = tip[1]
+        cross_column[last + 1] = terrain_point(system[10], tip[0], tip[1])[2]
+        trench_count[0] += 1
+    station = vessel[STATION] + vessel[SPEED] * (time - vessel[STATION_TIME])
+    vessel_position = np.array([vessel[START_X] + station, vessel[START_Y] + 0.0, vessel[HEIGHT]])
+    vessel_velocity = np.array([vessel[SPEED], 0.0, 0.0])
+    if vessel[HEAVE_AMPLITUDE] != 0.0:
+        rise, rate = regular_heave_law(vessel[HEAVE_AMPLITUDE], vessel[HEAVE_OMEGA], time)
+        vessel_position[2] += rise
+        vessel_velocity[2] += rate
+    # the line's pull on the vessel along its track (heading +x), as pull_at takes it
+    _, chord, tension, distance, _ = towline_at_bridle(
+        positions[0], rotations[0], velocities[0], angular_velocities[0], system[8][4],
+        vessel_position, vessel_velocity, line,
+    )  # fmt: skip
+    pull = 0.0
+    if tension > 0.0:
+        # the force on the vessel is -T d/|d|; its pull -(F . (1, 0)) is T d_x/|d|
+        pull = max(0.0, tension * chord[0] / distance)
+    limited = vessel[HAS_DRIVE] != 0.0 and pull >= vessel[BOLLARD_PULL]
+    if limited and time - vessel[LIMITED_TIME] > vessel[EPISODE_GAP]:
+        return False, np.empty(3), np.empty(3)  # an event
+    powers = audit_powers(
+        system, commands, line, kinematics, elements, vessel_position, vessel_velocity
+    )
+    interval = time - last_power_time[0]
+    for audit in range(4):
+        works[audit] += 0.5 * interval * (powers[audit] + last_powers[audit])
+        last_powers[audit] = powers[audit]
+    last_power_time[0] = time
+    # the vessel on to the coming step (VesselTowPoint.update): its speed from the pull
+    vessel[STATION], vessel[STATION_TIME], vessel[PULL] = station, time, pull
+    if vessel[HAS_DRIVE] != 0.0:
+        vessel[SPEED] = bollard_speed_law(
+            vessel[SPEED], pull, step, vessel[SET_SPEED], vessel[BOLLARD_PULL],
+            vessel[MASS], vessel[RESPONSE_TIME],
+        )  # fmt: skip
+        if limited:
+            vessel[LIMITED_TIME] = time
+    return True, vessel_position, vessel_velocity
+
+
+@compiled
 def co_simulated_steps(
     system,
     trench_columns,
@@ -218,9 +324,6 @@ def co_simulated_steps(
         the last accepted step.
     """
     ancestors, pivot, hinges_local, pins_local = system[0], system[1], system[2], system[3]
-    terrain = system[10]
-    x_column, z_column, y_column, cross_column = trench_columns
-    capacity = x_column.shape[0]
     hinges = reactions[0].copy()
     pins = reactions[1].copy()
     current = state
@@ -233,47 +336,12 @@ def co_simulated_steps(
         kinematics = tree_kinematics(
             current[0], current[1], ancestors, pivot, hinges_local, pins_local
         )
-        positions, rotations, _, velocities, _, _ = kinematics
-        if _needs_python(positions, rotations, velocities, elements, checks):
-            return taken, PYTHON_STATE, current, hinges, pins, elements
-        tip = positions[0]
-        last = trench_count[0] - 1
-        if tip[0] > x_column[last]:
-            if last + 1 == capacity:  # the profile makes room in Python
-                return taken, PYTHON_STATE, current, hinges, pins, elements
-            x_column[last + 1], z_column[last + 1] = tip[0], tip[2]
-            y_column[last + 1] = tip[1]
-            cross_column[last + 1] = terrain_point(terrain, tip[0], tip[1])[2]
-            trench_count[0] += 1
-        station = vessel[STATION] + vessel[SPEED] * (time - vessel[STATION_TIME])
-        vessel_position = np.array(
-            [vessel[START_X] + station, vessel[START_Y] + 0.0, vessel[HEIGHT]]
-        )
-        vessel_velocity = np.array([vessel[SPEED], 0.0, 0.0])
-        if vessel[HEAVE_AMPLITUDE] != 0.0:
-            rise, rate = regular_heave_law(vessel[HEAVE_AMPLITUDE], vessel[HEAVE_OMEGA], time)
-            vessel_position[2] += rise
-            vessel_velocity[2] += rate
-        # the line's pull on the vessel along its track (heading +x), as pull_at takes it
-        _, chord, tension, distance, _ = towline_at_bridle(
-            positions[0], rotations[0], velocities[0], kinematics[4][0], system[8][4],
-            vessel_position, vessel_velocity, line,
+        taken_up, vessel_position, vessel_velocity = co_simulate_state(
+            system, trench_columns, trench_count, commands, line, kinematics, elements,
+            vessel, works, last_powers, last_power_time, checks, time, step,
         )  # fmt: skip
-        pull = 0.0
-        if tension > 0.0:
-            # the force on the vessel is -T d/|d|; its pull -(F . (1, 0)) is T d_x/|d|
-            pull = max(0.0, tension * chord[0] / distance)
-        limited = vessel[HAS_DRIVE] != 0.0 and pull >= vessel[BOLLARD_PULL]
-        if limited and time - vessel[LIMITED_TIME] > vessel[EPISODE_GAP]:
-            return taken, PYTHON_STATE, current, hinges, pins, elements  # an event
-        powers = audit_powers(
-            system, commands, line, kinematics, elements, vessel_position, vessel_velocity
-        )
-        interval = time - last_power_time[0]
-        for audit in range(4):
-            works[audit] += 0.5 * interval * (powers[audit] + last_powers[audit])
-            last_powers[audit] = powers[audit]
-        last_power_time[0] = time
+        if not taken_up:
+            return taken, PYTHON_STATE, current, hinges, pins, elements
         if recorded:
             row_channels(
                 system, commands, line, kinematics, elements, hinges, pins,
@@ -281,20 +349,13 @@ def co_simulated_steps(
                 rows[row_count[0]],
             )  # fmt: skip
             row_count[0] += 1
-        # the vessel on to the coming step (VesselTowPoint.update): its speed from the pull
-        vessel[STATION], vessel[STATION_TIME], vessel[PULL] = station, time, pull
-        if vessel[HAS_DRIVE] != 0.0:
-            vessel[SPEED] = bollard_speed_law(
-                vessel[SPEED], pull, step, vessel[SET_SPEED], vessel[BOLLARD_PULL],
-                vessel[MASS], vessel[RESPONSE_TIME],
-            )  # fmt: skip
-            if limited:
-                vessel[LIMITED_TIME] = time
         vessel_states = np.empty((4, 3))
         vessel_states[0] = vessel_position
         vessel_states[1, 0], vessel_states[1, 1] = vessel[SPEED], 0.0
         vessel_states[1, 2] = vessel_velocity[2]
-        vessel_states[2, 0] = vessel[START_X] + (station + vessel[SPEED] * ((time + step) - time))
+        vessel_states[2, 0] = vessel[START_X] + (
+            vessel[STATION] + vessel[SPEED] * ((time + step) - time)
+        )
         vessel_states[2, 1], vessel_states[2, 2] = vessel_position[1], vessel[HEIGHT]
         vessel_states[3, 0], vessel_states[3, 1], vessel_states[3, 2] = vessel[SPEED], 0.0, 0.0
         if vessel[HEAVE_AMPLITUDE] != 0.0:
