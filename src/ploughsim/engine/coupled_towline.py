@@ -53,11 +53,24 @@ def run_seafloor(height, bridle, vessel, travel: float, lateral=(0.0, 0.0)):
 
 
 class CoupledDynamicTowline:
-    """Force of the last exchange with a :class:`DynamicTowline` [N, world frame]."""
+    """Force of the last exchange with a :class:`DynamicTowline` [N, world frame].
+
+    Attributes
+    ----------
+    force
+        The line's force on the plough from the last exchange, held over the coming
+        engine step [N].
+    force_at_state
+        The force held over the step that led to the engine's current state [N]: the
+        line's force on the plough at that state (the energy audit's), ``force`` until
+        the line is advanced for the coming step.
+    """
 
     def __init__(self, line: DynamicTowline):
         self.line = line
         self.force = np.zeros(3)
+        self.force_at_state = self.force
+        self._advanced_from: float | None = None
 
     @classmethod
     def from_settings(
@@ -93,17 +106,37 @@ class CoupledDynamicTowline:
     def start(self, vessel_position, bridle_position) -> None:
         """Settle the line between its end points (MoorDyn's stationary start-up solve)."""
         self.force = np.asarray(self.line.initialise(vessel_position, bridle_position), float)
+        self.force_at_state = self.force
+        self._advanced_from = None
 
     def advance(
         self, time, time_step, vessel_position, vessel_velocity, bridle_position, bridle_velocity
     ) -> None:
-        """Advance the line over one engine step; hold its end force for that step."""
+        """Advance the line over the engine step from ``time`` [s]; hold its end force for
+        that step.
+
+        Once per step: a second call from the same ``time`` keeps the exchange already
+        made (the compiled co-simulation advances the line before it hands a state back
+        to the Python path, which would advance it again).
+        """
+        if time == self._advanced_from:
+            return
+        self._advanced_from = time
+        self.force_at_state = self.force
         self.force = np.asarray(
             self.line.step(
                 time, time_step, vessel_position, vessel_velocity, bridle_position, bridle_velocity
             ),
             float,
         )
+
+    def exchanged(self, time, force, force_at_state, force_on_vessel) -> None:
+        """Take an exchange made on the MoorDyn system by compiled code over the step from
+        ``time`` [s]: the forces [N] as :meth:`advance` would have set them."""
+        self._advanced_from = time
+        self.force = np.array(force, float)
+        self.force_at_state = np.array(force_at_state, float)
+        self.line.set_end_forces(self.force, force_on_vessel)
 
     @property
     def unstretched_length(self) -> float:

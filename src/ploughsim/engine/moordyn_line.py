@@ -66,6 +66,9 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import ctypes.util
+import functools
+import glob
 import math
 import os
 import shutil
@@ -82,6 +85,38 @@ from ploughsim.model.dynamic_towline import SeafloorGrid, Vector, default_intern
 GRAVITY = 9.81
 
 _LIBC = ctypes.CDLL(None)
+
+#: ``int MoorDyn_Step(MoorDyn system, const double* x, const double* xd, double* f,
+#: double* t, double* dt)`` of MoorDyn's C API [2]_, every argument passed as an address.
+_STEP_PROTOTYPE = ctypes.CFUNCTYPE(ctypes.c_int, *(ctypes.c_void_p,) * 6)
+
+
+@functools.cache
+def moordyn_c_step():
+    """MoorDyn-C's ``MoorDyn_Step`` as a ctypes function compiled code can call, or None
+    where the library the Python module runs on cannot be found.
+
+    It is the library ``cmoordyn`` is linked to (the wheel's ``moordyn.libs`` folder), so
+    the systems the Python module creates are that library's.
+    """
+    import moordyn
+
+    folder = os.path.join(os.path.dirname(moordyn.__file__), os.pardir, "moordyn.libs")
+    found = sorted(glob.glob(os.path.join(folder, "libmoordyn*")))
+    path = found[0] if found else ctypes.util.find_library("moordyn")
+    if path is None:
+        return None
+    try:
+        return _STEP_PROTOTYPE(("MoorDyn_Step", ctypes.CDLL(path)))
+    except (OSError, AttributeError):
+        return None
+
+
+def _capsule_pointer(capsule) -> int:
+    """The address of the MoorDyn system a ``cmoordyn`` capsule holds."""
+    get = ctypes.pythonapi.PyCapsule_GetPointer
+    get.restype, get.argtypes = ctypes.c_void_p, [ctypes.py_object, ctypes.c_char_p]
+    return int(get(capsule, b"MoorDyn"))
 
 
 def _as_vector(value: ArrayLike) -> Vector:
@@ -458,6 +493,19 @@ class DynamicTowline:
         )
         self.force_on_plough, self.force_on_vessel = forces[:3].copy(), forces[3:6].copy()
         return self.force_on_plough.copy()
+
+    def system_address(self) -> int:
+        """The address of the MoorDyn system, for compiled code that calls
+        :func:`moordyn_c_step` on it (the frame shift is the caller's: MoorDyn z =
+        ploughsim z - :attr:`water_depth`)."""
+        if self._system is None:
+            raise RuntimeError("call initialise() first")
+        return _capsule_pointer(self._system)
+
+    def set_end_forces(self, force_on_plough: ArrayLike, force_on_vessel: ArrayLike) -> None:
+        """The end forces [N] of a step taken on the system by compiled code."""
+        self.force_on_plough = _as_vector(force_on_plough).copy()
+        self.force_on_vessel = _as_vector(force_on_vessel).copy()
 
     def set_unstretched_length(self, length: float, rate: float = 0.0) -> None:
         """Pay out or haul in: set the unstretched length [m] and its rate [m/s] (winch).

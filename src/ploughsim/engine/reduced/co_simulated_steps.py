@@ -46,6 +46,8 @@ from ploughsim.engine.reduced.plough_loads import (
     DEPTH_DAMPING,
     HAS_STOPS,
     LINE_DAMPING,
+    LINE_HELD,
+    LINE_START_FORCE,
     SHARE_ROW,
     STEERING_DAMPING,
     STOP_DAMPING,
@@ -53,6 +55,7 @@ from ploughsim.engine.reduced.plough_loads import (
     STOP_MINIMUM,
     STOP_STIFFNESS,
     apply_cylinders,
+    bridle_motion,
     towline_at_bridle,
 )
 from ploughsim.laws.stops import pitch_stop_law
@@ -80,8 +83,11 @@ def audit_powers(system, commands, line, kinematics, elements, vessel_position, 
     :meth:`ploughsim.cosimulation.energy_audit.EnergyAudit.integrate` sum them for a
     straight elastic line and no winch, in their order: friction of shoe 0, shoe 1, heel;
     damping of shoe 0 and its stop, shoe 1 and its stop, heel, the two depth and the two
-    steering cylinders, then the line. ``elements`` are the load kernel's outputs at this
-    state (:func:`ploughsim.engine.reduced.plough_loads.plough_loads`).
+    steering cylinders, then the line; for a dynamic line (``LINE_HELD``) the line's power
+    is its work on the plough, :math:`\\mathbf F \\cdot \\mathbf v_{bridle}` with the force at
+    this state, as the audit takes it for a line whose energy is not in it. ``elements``
+    are the load kernel's outputs at this state
+    (:func:`ploughsim.engine.reduced.plough_loads.plough_loads`).
     """
     arrays, laws = system[8], system[9]
     positions, rotations, _, velocities, angular_velocities, _ = kinematics
@@ -128,6 +134,16 @@ def audit_powers(system, commands, line, kinematics, elements, vessel_position, 
         damping += laws[DEPTH_DAMPING] * rates[side] ** 2
     for side in range(2):
         damping += laws[STEERING_DAMPING] * rates[2 + side] ** 2
+    if line[LINE_HELD] != 0.0:  # a dynamic line: its work on the plough, at the bridle
+        _, bridle_velocity = bridle_motion(
+            positions[0], rotations[0], velocities[0], angular_velocities[0], arrays[4]
+        )
+        line_power = 0.0
+        for axis in range(3):
+            line_power += line[LINE_START_FORCE + axis] * bridle_velocity[axis]
+        powers = np.empty(4)
+        powers[0], powers[1], powers[2], powers[3] = line_power, -soil, -friction, damping
+        return powers
     _, chord, tension, distance, stretch_rate = towline_at_bridle(
         positions[0], rotations[0], velocities[0], angular_velocities[0], arrays[4],
         vessel_position, vessel_velocity, line,

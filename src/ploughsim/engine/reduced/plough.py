@@ -23,12 +23,27 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ploughsim.engine.coupled_towline import CoupledDynamicTowline
 from ploughsim.engine.exudyn_adapter import EngineSettings, EngineState, LastEvaluations
 from ploughsim.engine.inputs import EngineInputs
+from ploughsim.engine.moordyn_line import moordyn_c_step
+from ploughsim.engine.reduced.co_simulated_steps import (
+    DONE,
+    PYTHON_STATE,
+)
+from ploughsim.engine.reduced.co_simulated_steps import (
+    _needs_python as needs_python_state,  # the compiled call's own test of a state
+)
 from ploughsim.engine.reduced.co_simulated_steps import (
     co_simulated_steps as compiled_co_simulated_steps,
 )
 from ploughsim.engine.reduced.compiled_step import advance as compiled_advance
+from ploughsim.engine.reduced.dynamic_line_steps import (
+    FORCES,
+    MOORDYN_FAILED,
+    SCRATCH,
+    dynamic_line_steps,
+)
 from ploughsim.engine.reduced.equations import (
     ANCESTORS,
     generalised_forces,
@@ -44,10 +59,16 @@ from ploughsim.engine.reduced.integrator import (
     StepState,
 )
 from ploughsim.engine.reduced.plough_loads import (
+    LINE_COUNT,
+    LINE_FORCE,
+    LINE_HELD,
+    LINE_PAYOUT,
+    LINE_START_FORCE,
     compiled_case,
     law_parameters,
     load_model_arrays,
 )
+from ploughsim.engine.reduced.plough_loads import bridle_motion as compiled_bridle_motion
 from ploughsim.model.geometry import COORDINATE_COUNT, SHOE_PITCH, Configuration, Pose
 from ploughsim.model.loads import BodyMotion, body_constants, evaluate_loads
 from ploughsim.model.trench import TrenchProfile
@@ -115,6 +136,7 @@ class ReducedPlough(EngineInputs):
         geometry = model.geometry
         constants = self._constants = body_constants(geometry)
         self.locked = locked_coordinates(geometry)
+        self._tow_point = np.asarray(geometry.tow_point, float)
         self._tree = (
             ANCESTORS,
             np.asarray(geometry.pivot, float),
@@ -225,7 +247,7 @@ class ReducedPlough(EngineInputs):
 
     def _step_inputs(self, time: float, step: float) -> tuple:
         """The compiled step's inputs: trench, commands, line and vessel for this step."""
-        trench, line = self.trench, self.model.towline
+        trench = self.trench
         start_position, start_velocity = self.vessel_motion(time)
         end_position, end_velocity = self.vessel_motion(time + step)
         return (
@@ -233,9 +255,41 @@ class ReducedPlough(EngineInputs):
             trench.count,
             float(trench.slope),
             np.array([*self.depth_cylinder_commands, *self.steering_cylinder_commands]),
-            np.array([line.stiffness, line.unstretched_length, line.damping, line.payout_rate]),
+            self.line_vector(),
             np.array([start_position, start_velocity, end_position, end_velocity], float),
             np.array([time, step]),
+        )
+
+    def line_vector(self) -> np.ndarray:
+        """The compiled loads' ``line`` vector (``LINE_*`` of
+        :mod:`~ploughsim.engine.reduced.plough_loads`) for the coming step: the elastic
+        line's stiffness, length, damping and payout rate, or the dynamic line's force of
+        the last exchange (held over the step) and its force at the current state."""
+        line = self.model.towline
+        vector = np.zeros(LINE_COUNT)
+        if isinstance(line, CoupledDynamicTowline):
+            vector[LINE_HELD] = 1.0
+            vector[LINE_FORCE : LINE_FORCE + 3] = line.force
+            vector[LINE_START_FORCE : LINE_START_FORCE + 3] = line.force_at_state
+        else:
+            vector[: LINE_PAYOUT + 1] = (
+                line.stiffness,
+                line.unstretched_length,
+                line.damping,
+                line.payout_rate,
+            )
+        return vector
+
+    def bridle_motion(self) -> tuple[np.ndarray, np.ndarray]:
+        """World position and velocity of the bridle at the current state [m, m/s]
+        (:func:`~ploughsim.engine.reduced.plough_loads.bridle_motion`)."""
+        positions, rotations, velocities, angular_velocities = self._current_kinematics(True)
+        return compiled_bridle_motion(
+            positions[0],
+            rotations[0],
+            velocities[0],
+            angular_velocities[0],
+            self._tow_point,
         )
 
     def _advance(self, time: float, step: float) -> bool:
@@ -330,26 +384,47 @@ class ReducedPlough(EngineInputs):
         co_simulated_steps` before it (``co_simulation``: its trench count, vessel,
         works, last powers, their time and checks arrays, updated in place).
 
+        A dynamic (MoorDyn) line is exchanged with before every step, as the Python path's
+        co-simulation does (:meth:`_steps_with_dynamic_line`).
+
         Returns (steps taken, how the call ended); the engine holds the state reached.
         """
+        if isinstance(self.model.towline, CoupledDynamicTowline):
+            return self._steps_with_dynamic_line(first_index, count, co_simulation)
+        return self._compiled_steps(first_index, count, co_simulation)
+
+    def _steps_with_dynamic_line(
+        self, first_index: int, count: int, co_simulation: tuple
+    ) -> tuple[int, int]:
+        """Up to ``count`` steps, the MoorDyn line advanced before each from the state at
+        its start, its force held over the step: the staggered exchange of
+        :meth:`ploughsim.cosimulation.step.CoSimulationStep.advance`, with the
+        co-simulation compiled. MoorDyn-C is called from the compiled loop
+        (:mod:`~ploughsim.engine.reduced.dynamic_line_steps`), or, where its library
+        cannot be found, from Python between single compiled steps.
+        """
+        moordyn_step = moordyn_c_step()
+        if moordyn_step is None:
+            return self._steps_exchanging_in_python(first_index, count, co_simulation)
+        coupled = self.model.towline
+        line = self.line_vector()
+        exchange = np.zeros((4, 6))
         state = self._state
         packed = np.array([state.q, state.rates, state.accelerations, state.algorithmic])
         trench = self.trench
         trench_count, vessel, works, last_powers, last_power_time, checks = co_simulation
-        taken, ending, packed, hinges, pins, elements = compiled_co_simulated_steps(
+        taken, ending, packed, hinges, pins, elements = dynamic_line_steps(
+            moordyn_step,
+            coupled.line.system_address(),
+            coupled.line.water_depth,
+            exchange,
+            self._tow_point,
             self._system,
             trench.columns,
             trench_count,
             float(trench.slope),
             np.array([*self.depth_cylinder_commands, *self.steering_cylinder_commands]),
-            np.array(
-                [
-                    self.model.towline.stiffness,
-                    self.model.towline.unstretched_length,
-                    self.model.towline.damping,
-                    self.model.towline.payout_rate,
-                ]
-            ),
+            line,
             packed,
             self.last_evaluations.elements,
             first_index,
@@ -366,14 +441,84 @@ class ReducedPlough(EngineInputs):
             last_power_time,
             checks,
         )
-        if taken > 0:  # the last accepted step's state, reactions and element loads
+        if exchange[SCRATCH, 2] >= 0.0:  # the line's last exchange, for the Python side
+            coupled.exchanged(
+                float(exchange[SCRATCH, 2]),
+                line[LINE_FORCE : LINE_FORCE + 3],
+                line[LINE_START_FORCE : LINE_START_FORCE + 3],
+                exchange[FORCES, 3:],
+            )
+        if ending == MOORDYN_FAILED:
+            raise RuntimeError(f"MoorDyn step failed with code {int(exchange[SCRATCH, 0])}")
+        self._take_steps(first_index, taken, packed, hinges, pins, elements)
+        return taken, ending
+
+    def _steps_exchanging_in_python(
+        self, first_index: int, count: int, co_simulation: tuple
+    ) -> tuple[int, int]:
+        """:meth:`_steps_with_dynamic_line` with MoorDyn called from Python, then one
+        compiled step at a time; a state the compiled co-simulation would hand back to
+        Python goes back before the line is advanced, as there."""
+        line, time_step = self.model.towline, self.settings.time_step
+        trench_count, checks = co_simulation[0], co_simulation[-1]
+        x_column = self.trench.columns[0]
+        for taken in range(count):
+            index = first_index + taken
+            time = index * time_step
+            positions, rotations, velocities = self._current_kinematics()
+            elements = self.last_evaluations.elements
+            stations = int(trench_count[0])  # the compiled calls' count, ahead of the profile's
+            full = stations == x_column.shape[0] and positions[0, 0] > x_column[stations - 1]
+            if full or needs_python_state(positions, rotations, velocities, elements, checks):
+                return taken, PYTHON_STATE
+            line.advance(time, time_step, *self.vessel_motion(time), *self.bridle_motion())
+            stepped, ending = self._compiled_steps(index, 1, co_simulation)
+            if ending != DONE:
+                return taken + stepped, ending
+        return count, DONE
+
+    def _compiled_steps(self, first_index: int, count: int, co_simulation: tuple) -> tuple:
+        """Up to ``count`` co-simulated steps in one compiled call (see
+        :meth:`co_simulated_steps`)."""
+        state = self._state
+        packed = np.array([state.q, state.rates, state.accelerations, state.algorithmic])
+        trench = self.trench
+        trench_count, vessel, works, last_powers, last_power_time, checks = co_simulation
+        taken, ending, packed, hinges, pins, elements = compiled_co_simulated_steps(
+            self._system,
+            trench.columns,
+            trench_count,
+            float(trench.slope),
+            np.array([*self.depth_cylinder_commands, *self.steering_cylinder_commands]),
+            self.line_vector(),
+            packed,
+            self.last_evaluations.elements,
+            first_index,
+            self.settings.time_step,
+            count,
+            self._coefficients,
+            float(self.settings.newton_absolute_tolerance),
+            self._matrix,
+            self._matrix_step,
+            self.work,
+            vessel,
+            works,
+            last_powers,
+            last_power_time,
+            checks,
+        )
+        self._take_steps(first_index, taken, packed, hinges, pins, elements)
+        return taken, ending
+
+    def _take_steps(self, first_index, taken, packed, hinges, pins, elements) -> None:
+        """Hold the last accepted step's state, reactions and element loads (if any)."""
+        if taken > 0:
             self._state = StepState(packed[0], packed[1], packed[2], packed[3])
             self._reactions = (hinges, pins)
             self._current = None
             positions, _, velocities = self._current_kinematics()
             self.last_evaluations.update(elements, positions, velocities)
             self.time = (first_index + taken) * self.settings.time_step
-        return taken, ending
 
 
 def non_convergence(time: float, step: float) -> str:

@@ -3,8 +3,9 @@
 The same laws, in the same order, as :func:`ploughsim.model.loads.evaluate_loads` (which
 the recorder and the steady solver use), for the cases every law has a compiled form:
 a seabed with a compiled terrain table, a sand or clay share law and a straight elastic
-towline (:func:`compiled_case` says whether a model is one; other models run the engine
-with :func:`~ploughsim.model.loads.evaluate_loads` as their load function). Loads are
+towline, or a dynamic (MoorDyn) line, whose force the engine holds over each step
+(:func:`compiled_case` says whether a model is one; other models run the engine with
+:func:`~ploughsim.model.loads.evaluate_loads` as their load function). Loads are
 forces at each body's reference point and torques about it, world axes [N, N m].
 
 ``laws`` packs the models' parameters as plain floats, in the order of the ``LAW_*``
@@ -38,6 +39,11 @@ LAW_COUNT = 26
 SAND, CLAY = 0.0, 1.0
 # indices into the per-step ``line`` vector: stiffness EA/L0, L0, damping, payout rate
 LINE_STIFFNESS, LINE_LENGTH, LINE_DAMPING, LINE_PAYOUT = 0, 1, 2, 3
+# a dynamic line (LINE_HELD = 1): the world force on the plough held over the step, from
+# LINE_FORCE on (3 values), and the force at the step's start state, from LINE_START_FORCE
+# on (3 values; the energy audit's power at that state); an elastic line has zeros there
+LINE_HELD, LINE_FORCE, LINE_START_FORCE = 4, 5, 8
+LINE_COUNT = 11
 
 # the ``elements`` output of plough_loads: each shoe's and the heel's contact outputs
 # (ploughsim.laws.contact.body_points_contact's 13 values), then the share's
@@ -50,6 +56,7 @@ _NO_NORMALS = np.zeros((0, 3))
 
 def compiled_case(model) -> bool:
     """Whether every law of ``model`` has a compiled form the engine can call per step."""
+    from ploughsim.engine.coupled_towline import CoupledDynamicTowline
     from ploughsim.model.soil import ClayUndrainedModel, SandCathieWintgensModel
     from ploughsim.model.towline import ElasticTowline
 
@@ -57,7 +64,7 @@ def compiled_case(model) -> bool:
     return (
         seabed.table.shape[0] > 0
         and type(model.heel_and_share.soil) in (SandCathieWintgensModel, ClayUndrainedModel)
-        and type(model.towline) is ElasticTowline
+        and type(model.towline) in (ElasticTowline, CoupledDynamicTowline)
         and len({len(shoe.points_local) for shoe in model.shoes}) == 1
     )
 
@@ -274,7 +281,7 @@ def plough_loads(
     commands
         Depth-cylinder commands (port, starboard), steering commands (port, starboard) [m].
     line
-        The elastic line (``LINE_*`` indices).
+        The elastic line, or a dynamic line's held force (``LINE_*`` indices).
     vessel_position, vessel_velocity
         The vessel tow point [m, m/s].
     """
@@ -424,6 +431,21 @@ def plough_loads(
         torque,
     )
 
+    if line[LINE_HELD] != 0.0:  # the dynamic line's force of the last exchange, held
+        bridle, _ = bridle_motion(tip, rotation, velocities[0], angular_velocities[0], tow_point)
+        apply_point_force(
+            force,
+            torque,
+            positions,
+            0,
+            bridle[0],
+            bridle[1],
+            bridle[2],
+            line[LINE_FORCE],
+            line[LINE_FORCE + 1],
+            line[LINE_FORCE + 2],
+        )
+        return force, torque, elements
     bridle, chord, tension, distance, _ = towline_at_bridle(
         tip, rotation, velocities[0], angular_velocities[0], tow_point,
         vessel_position, vessel_velocity, line,
