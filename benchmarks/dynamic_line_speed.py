@@ -1,26 +1,27 @@
 """A dynamic-line run against MoorDyn alone on the same line (issue 13), in one run.
 
 Deck: ``examples/towline_comparison.toml`` (180 t pipeline plough, dense sand, 250 m of
-76 mm wire in 60 m of water, calm sea) with ``towline.segments = 40``. Timed, one after
-the other in this process:
+76 mm wire in 60 m of water, calm sea, rows every 0.1 s) with ``towline.segments = 40``.
+Timed, one after the other in this process:
 
 (a) MoorDyn alone: the line built as the coupled run builds it
     (:meth:`CoupledDynamicTowline.from_settings`: same line properties, same MoorDyn
     internal step, same coupling step), settled between the steady-state tow point and
     bridle (MoorDyn's own stationary solve, as in the coupled run), then stepped at the
     coupling step with both ends moving at the tow speed along +x (the steady ends
-    translated: in calm water the coupled run's bridle holds that motion to within
-    millimetres);
+    translated: in calm water the coupled run's bridle keeps that motion); stepped once
+    through MoorDyn's Python module, and once more, on a second line, from compiled code
+    through MoorDyn-C's ``MoorDyn_Step`` (MoorDyn's own cost, no Python at all);
 (b) the full run (``ploughsim.simulate``) on the compiled engine, and on Exudyn for
-    reference.
+    reference, each split into its run start (model, steady solve, MoorDyn's
+    initialisation), the Python rows (one every record period: co-simulation, loads and
+    the row) and, on the compiled engine, the compiled calls between rows (the plough's
+    steps, their co-simulation and MoorDyn's steps).
 
-For each full run the time spent inside MoorDyn (its initialisation and its steps) is
-measured by timing the two MoorDyn calls, so the run's own cost around MoorDyn (run
-start: model, steady solve; the plough's steps; co-simulation, rows, data exchange) is
-what is left. Printed: wall times, the ratio full run / MoorDyn alone (the issue's target
-is at most 1.3) with and without MoorDyn's initialisation (which both pay, a fixed cost
-of the line), and the load average. Absolute times drift on a shared machine; compare the
-ratios, measured in the same run.
+Printed: wall times, the ratio full run / MoorDyn alone (issue 13's target is at most
+1.3), with MoorDyn's initialisation on both sides and without it (a fixed cost of the
+line both pay), and the load average. Absolute times drift on a shared machine; compare
+the ratios, measured in the same run.
 
     NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/dynamic_line_speed.py [seconds] [segments]
 """
@@ -32,15 +33,26 @@ import sys
 import time
 from contextlib import contextmanager
 
+import numba
 import numpy as np
 
 import ploughsim
+import ploughsim.simulation as simulation
 from ploughsim.build import build_plough_model
 from ploughsim.build.towline import build_dynamic_line
+from ploughsim.cosimulation.recorder import Recorder
 from ploughsim.engine import moordyn_line
 from ploughsim.engine.coupled_towline import CoupledDynamicTowline
+from ploughsim.engine.reduced import ReducedPlough
 
 DECK = "examples/towline_comparison.toml"
+#: The phases of a full run that are timed: (owner, attribute, label).
+PHASES = (
+    (simulation, "prepare_run_start", "run start"),
+    (moordyn_line.DynamicTowline, "initialise", "MoorDyn init"),
+    (Recorder, "__call__", "rows"),
+    (ReducedPlough, "co_simulated_steps", "compiled"),
+)
 
 
 def scenario_of(duration: float, segments: int, engine: str):
@@ -50,36 +62,51 @@ def scenario_of(duration: float, segments: int, engine: str):
 
 
 @contextmanager
-def moordyn_timed():
-    """Time spent in MoorDyn's initialisation and steps while the block runs [s]."""
-    spent = {"init": 0.0, "step": 0.0, "steps": 0}
-    cls = moordyn_line.DynamicTowline
-    initialise, step = cls.initialise, cls.step
+def timed(phases):
+    """Wall time [s] and calls of each ``(owner, attribute, label)`` while the block runs."""
+    spent = {label: [0.0, 0] for *_, label in phases}
+    originals = [(owner, name, getattr(owner, name)) for owner, name, _ in phases]
+    for (owner, name, original), (*_, label) in zip(originals, phases, strict=True):
 
-    def timed_initialise(self, *arguments):
-        start = time.perf_counter()
-        try:
-            return initialise(self, *arguments)
-        finally:
-            spent["init"] += time.perf_counter() - start
+        def wrapper(*arguments, _original=original, _label=label, **keywords):
+            start = time.perf_counter()
+            try:
+                return _original(*arguments, **keywords)
+            finally:
+                spent[_label][0] += time.perf_counter() - start
+                spent[_label][1] += 1
 
-    def timed_step(self, *arguments):
-        start = time.perf_counter()
-        try:
-            return step(self, *arguments)
-        finally:
-            spent["step"] += time.perf_counter() - start
-            spent["steps"] += 1
-
-    cls.initialise, cls.step = timed_initialise, timed_step
+        setattr(owner, name, wrapper)
     try:
         yield spent
     finally:
-        cls.initialise, cls.step = initialise, step
+        for owner, name, original in originals:
+            setattr(owner, name, original)
+
+
+@numba.njit(cache=True)
+def c_steps(step, system, x, velocity, forces, times, steps, time_step):
+    """MoorDyn-C's own steps from compiled code, the ends moving along ``velocity``."""
+    for index in range(steps):
+        times[0], times[1] = index * time_step, time_step
+        status = step(
+            system,
+            x.ctypes.data,
+            velocity.ctypes.data,
+            forces.ctypes.data,
+            times[0:1].ctypes.data,
+            times[1:2].ctypes.data,
+        )
+        if status != 0:
+            return status
+        for axis in range(6):
+            x[axis] += velocity[axis] * time_step
+    return 0
 
 
 def moordyn_alone(scenario) -> dict:
-    """Wall times [s] of the line alone: initialisation and stepping (ends translated)."""
+    """Wall times [s] of the line alone: its initialisation, its steps through MoorDyn's
+    Python module and the same steps from compiled code (a second line)."""
     deck = scenario.deck
     model = build_plough_model(scenario)
     steady = ploughsim.steady_state(scenario, model)
@@ -88,38 +115,60 @@ def moordyn_alone(scenario) -> dict:
     vessel0 = np.asarray(steady.vessel_position, dtype=float)
     bridle0 = np.asarray(steady.loads.parts["bridle_position"], dtype=float)
     velocity = np.array([float(model.speed), 0.0, 0.0])
-    line = CoupledDynamicTowline.from_settings(build_dynamic_line(deck, None), step)
+    settings = build_dynamic_line(deck, None)
+    line = CoupledDynamicTowline.from_settings(settings, step)
     try:
         start = time.perf_counter()
         line.start(vessel0, bridle0)
         initialised = time.perf_counter()
         for i in range(steps):
-            t = i * step
-            shift = velocity * t
-            line.advance(t, step, vessel0 + shift, velocity, bridle0 + shift, velocity)
+            shift = velocity * (i * step)
+            line.advance(i * step, step, vessel0 + shift, velocity, bridle0 + shift, velocity)
         stepped = time.perf_counter()
         if not np.all(np.isfinite(line.force)):
             raise RuntimeError("MoorDyn alone returned a non-finite force")
     finally:
         line.close()
-    internal = line.line.internal_time_step
-    return {"init": initialised - start, "step": stepped - initialised, "dtM": internal}
+    result = {"init": initialised - start, "step": stepped - initialised}
+    result["dtM"] = line.line.internal_time_step
+    for run in ("compile", "time"):  # the first call compiles c_steps (or loads it)
+        other = CoupledDynamicTowline.from_settings(settings, step)
+        try:
+            other.start(vessel0, bridle0)
+            depth = np.array([0.0, 0.0, other.line.water_depth])
+            x = np.concatenate([bridle0 - depth, vessel0 - depth])
+            start = time.perf_counter()
+            status = c_steps(
+                moordyn_line.moordyn_c_step(),
+                other.line.system_address(),
+                x,
+                np.concatenate([velocity, velocity]),
+                np.zeros(6),
+                np.zeros(2),
+                steps if run == "time" else 1,
+                step,
+            )
+            result["c step"] = time.perf_counter() - start
+            if status != 0:
+                raise RuntimeError(f"MoorDyn-C's step failed with code {status}")
+        finally:
+            other.close()
+    return result
 
 
 def full_run(scenario) -> dict:
-    with moordyn_timed() as spent:
+    with timed(PHASES) as spent:
         start = time.perf_counter()
         results = ploughsim.simulate(scenario)
         wall = time.perf_counter() - start
     if not results.completed:
         raise RuntimeError(results.termination)
-    return {"wall": wall, **spent}
+    return {"wall": wall, **{label: value for label, (value, _) in spent.items()}}
 
 
 def main(duration: float = 24.0, segments: int = 40) -> None:
     load = os.getloadavg()
-    # warm-up: imports, numba caches, MoorDyn's first use
-    for engine in ("compiled", "exudyn"):
+    for engine in ("compiled", "exudyn"):  # warm-up: imports, numba caches, first use
         ploughsim.simulate(scenario_of(0.2, segments, engine))
     alone = moordyn_alone(scenario_of(duration, segments, "compiled"))
     runs = {
@@ -133,22 +182,29 @@ def main(duration: float = 24.0, segments: int = 40) -> None:
     )
     print(
         f"(a) MoorDyn alone: init {alone['init']:.3f} s + steps {alone['step']:.3f} s "
-        f"= {alone_total:.3f} s ({alone['step'] / duration * 1e3:.1f} ms per simulated s)"
+        f"= {alone_total:.3f} s; its steps from compiled code {alone['c step']:.3f} s "
+        f"({alone['c step'] / duration * 1e3:.1f} ms per simulated s)"
     )
     print(
-        f"{'(b) full run':<16} {'wall s':>7} {'in MD init':>10} {'in MD step':>10} "
-        f"{'ploughsim':>9} {'run/MD':>7} {'run-init/MD-init':>16}"
+        f"{'(b) full run':<12} {'wall s':>7} {'start s':>7} {'(MD init)':>9} {'rows s':>7} "
+        f"{'compiled s':>10} {'rest s':>7} {'run/MD':>7} {'no init':>7}"
     )
     for engine, run in runs.items():
-        inside = run["init"] + run["step"]
+        compiled = run["compiled"]
+        rest = run["wall"] - run["run start"] - run["rows"] - compiled
         print(
-            f"{engine:<16} {run['wall']:>7.3f} {run['init']:>10.3f} {run['step']:>10.3f} "
-            f"{run['wall'] - inside:>9.3f} {run['wall'] / alone_total:>7.3f} "
-            f"{(run['wall'] - run['init']) / alone['step']:>16.3f}"
+            f"{engine:<12} {run['wall']:>7.3f} {run['run start']:>7.3f} "
+            f"{run['MoorDyn init']:>9.3f} {run['rows']:>7.3f} {compiled:>10.3f} {rest:>7.3f} "
+            f"{run['wall'] / alone_total:>7.3f} "
+            f"{(run['wall'] - run['MoorDyn init']) / alone['step']:>7.3f}"
         )
     print(
-        "run/MD: full run over MoorDyn alone, both with MoorDyn's initialisation (target <= 1.3);"
-        "\nrun-init/MD-init: the same without it; ploughsim: the run's wall time outside MoorDyn"
+        "run/MD: full run over MoorDyn alone (init + steps through its Python module), the "
+        "issue's target <= 1.3;\nno init: the same without MoorDyn's initialisation on "
+        "either side; start: model, steady solve and MoorDyn init;\nrows: the Python "
+        "co-simulation and output row every record period (0.1 s), with the exchange of "
+        "that step;\ncompiled: the compiled engine's calls between rows (plough steps, "
+        "co-simulation, MoorDyn's steps); Exudyn steps inside 'rows' and 'rest'"
         f"\nload average at start {load[0]:.2f} {load[1]:.2f}, at end "
         f"{os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (2 cores)"
     )

@@ -46,7 +46,6 @@ from ploughsim.engine.reduced.plough_loads import (
     DEPTH_DAMPING,
     HAS_STOPS,
     LINE_DAMPING,
-    LINE_HELD,
     LINE_START_FORCE,
     SHARE_ROW,
     STEERING_DAMPING,
@@ -56,6 +55,7 @@ from ploughsim.engine.reduced.plough_loads import (
     STOP_STIFFNESS,
     apply_cylinders,
     bridle_motion,
+    held_line,
     towline_at_bridle,
 )
 from ploughsim.laws.stops import pitch_stop_law
@@ -134,7 +134,7 @@ def audit_powers(system, commands, line, kinematics, elements, vessel_position, 
         damping += laws[DEPTH_DAMPING] * rates[side] ** 2
     for side in range(2):
         damping += laws[STEERING_DAMPING] * rates[2 + side] ** 2
-    if line[LINE_HELD] != 0.0:  # a dynamic line: its work on the plough, at the bridle
+    if held_line(line):  # a dynamic line: its work on the plough, at the bridle
         _, bridle_velocity = bridle_motion(
             positions[0], rotations[0], velocities[0], angular_velocities[0], arrays[4]
         )

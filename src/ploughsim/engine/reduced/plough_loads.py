@@ -45,6 +45,14 @@ LINE_STIFFNESS, LINE_LENGTH, LINE_DAMPING, LINE_PAYOUT = 0, 1, 2, 3
 LINE_HELD, LINE_FORCE, LINE_START_FORCE = 4, 5, 8
 LINE_COUNT = 11
 
+
+@compiled
+def held_line(line) -> bool:
+    """Whether ``line`` is a dynamic line's held force (``LINE_HELD`` set); an elastic
+    line's vector may stop at ``LINE_PAYOUT``."""
+    return line.shape[0] > LINE_HELD and line[LINE_HELD] != 0.0
+
+
 # the ``elements`` output of plough_loads: each shoe's and the heel's contact outputs
 # (ploughsim.laws.contact.body_points_contact's 13 values), then the share's
 ELEMENT_OUTPUTS = 13
@@ -431,7 +439,7 @@ def plough_loads(
         torque,
     )
 
-    if line[LINE_HELD] != 0.0:  # the dynamic line's force of the last exchange, held
+    if held_line(line):  # the dynamic line's force of the last exchange, held
         bridle, _ = bridle_motion(tip, rotation, velocities[0], angular_velocities[0], tow_point)
         apply_point_force(
             force,
