@@ -12,8 +12,9 @@ Timed, one after the other in this process:
     translated: in calm water the coupled run's bridle keeps that motion); stepped once
     through MoorDyn's Python module, and once more, on a second line, from compiled code
     through MoorDyn-C's ``MoorDyn_Step`` (MoorDyn's own cost, no Python at all);
-(b) the full run (``ploughsim.simulate``) on the compiled engine, and on Exudyn for
-    reference, each split into its run start (model, steady solve, MoorDyn's
+(b) the full run (``ploughsim.simulate``) on the compiled engine, on Exudyn for
+    reference, and on the compiled engine with the deck's elastic line instead (the plough
+    without MoorDyn), each split into its run start (model, steady solve, MoorDyn's
     initialisation), the Python rows (one every record period: co-simulation, loads and
     the row) and, on the compiled engine, the compiled calls between rows (the plough's
     steps, their co-simulation and MoorDyn's steps).
@@ -175,6 +176,9 @@ def main(duration: float = 24.0, segments: int = 40) -> None:
         engine: full_run(scenario_of(duration, segments, engine))
         for engine in ("compiled", "exudyn")
     }
+    # the same plough on the deck's elastic line: what the plough costs without MoorDyn
+    elastic = scenario_of(duration, segments, "compiled").with_changes({"towline.kind": "elastic"})
+    runs["elastic line"] = full_run(elastic)
     alone_total = alone["init"] + alone["step"]
     print(
         f"{DECK}, {segments} segments, {duration:g} s simulated, coupling step 10 ms, "
@@ -204,7 +208,9 @@ def main(duration: float = 24.0, segments: int = 40) -> None:
         "either side; start: model, steady solve and MoorDyn init;\nrows: the Python "
         "co-simulation and output row every record period (0.1 s), with the exchange of "
         "that step;\ncompiled: the compiled engine's calls between rows (plough steps, "
-        "co-simulation, MoorDyn's steps); Exudyn steps inside 'rows' and 'rest'"
+        "co-simulation, MoorDyn's steps); Exudyn steps inside 'rows' and 'rest';\n"
+        "elastic line: the compiled run with towline.kind = 'elastic' (no MoorDyn; its "
+        "ratios are against the dynamic line's MoorDyn alone)"
         f"\nload average at start {load[0]:.2f} {load[1]:.2f}, at end "
         f"{os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (2 cores)"
     )

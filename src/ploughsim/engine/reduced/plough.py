@@ -407,39 +407,16 @@ class ReducedPlough(EngineInputs):
         if moordyn_step is None:
             return self._steps_exchanging_in_python(first_index, count, co_simulation)
         coupled = self.model.towline
-        line = self.line_vector()
         exchange = np.zeros((4, 6))
-        state = self._state
-        packed = np.array([state.q, state.rates, state.accelerations, state.algorithmic])
-        trench = self.trench
-        trench_count, vessel, works, last_powers, last_power_time, checks = co_simulation
+        arguments = self._co_simulation_arguments(first_index, count, co_simulation)
+        line = arguments[5]
         taken, ending, packed, hinges, pins, elements = dynamic_line_steps(
             moordyn_step,
             coupled.line.system_address(),
             coupled.line.water_depth,
             exchange,
             self._tow_point,
-            self._system,
-            trench.columns,
-            trench_count,
-            float(trench.slope),
-            np.array([*self.depth_cylinder_commands, *self.steering_cylinder_commands]),
-            line,
-            packed,
-            self.last_evaluations.elements,
-            first_index,
-            self.settings.time_step,
-            count,
-            self._coefficients,
-            float(self.settings.newton_absolute_tolerance),
-            self._matrix,
-            self._matrix_step,
-            self.work,
-            vessel,
-            works,
-            last_powers,
-            last_power_time,
-            checks,
+            *arguments,
         )
         if exchange[SCRATCH, 2] >= 0.0:  # the line's last exchange, for the Python side
             coupled.exchanged(
@@ -480,11 +457,19 @@ class ReducedPlough(EngineInputs):
     def _compiled_steps(self, first_index: int, count: int, co_simulation: tuple) -> tuple:
         """Up to ``count`` co-simulated steps in one compiled call (see
         :meth:`co_simulated_steps`)."""
+        arguments = self._co_simulation_arguments(first_index, count, co_simulation)
+        taken, ending, packed, hinges, pins, elements = compiled_co_simulated_steps(*arguments)
+        self._take_steps(first_index, taken, packed, hinges, pins, elements)
+        return taken, ending
+
+    def _co_simulation_arguments(self, first_index: int, count: int, co_simulation) -> tuple:
+        """The arguments of :func:`~ploughsim.engine.reduced.co_simulated_steps.
+        co_simulated_steps` from the current state, in its order."""
         state = self._state
         packed = np.array([state.q, state.rates, state.accelerations, state.algorithmic])
         trench = self.trench
         trench_count, vessel, works, last_powers, last_power_time, checks = co_simulation
-        taken, ending, packed, hinges, pins, elements = compiled_co_simulated_steps(
+        return (
             self._system,
             trench.columns,
             trench_count,
@@ -507,8 +492,6 @@ class ReducedPlough(EngineInputs):
             last_power_time,
             checks,
         )
-        self._take_steps(first_index, taken, packed, hinges, pins, elements)
-        return taken, ending
 
     def _take_steps(self, first_index, taken, packed, hinges, pins, elements) -> None:
         """Hold the last accepted step's state, reactions and element loads (if any)."""

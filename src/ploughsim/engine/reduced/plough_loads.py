@@ -441,34 +441,20 @@ def plough_loads(
 
     if held_line(line):  # the dynamic line's force of the last exchange, held
         bridle, _ = bridle_motion(tip, rotation, velocities[0], angular_velocities[0], tow_point)
-        apply_point_force(
-            force,
-            torque,
-            positions,
-            0,
-            bridle[0],
-            bridle[1],
-            bridle[2],
-            line[LINE_FORCE],
-            line[LINE_FORCE + 1],
-            line[LINE_FORCE + 2],
-        )
-        return force, torque, elements
-    bridle, chord, tension, distance, _ = towline_at_bridle(
-        tip, rotation, velocities[0], angular_velocities[0], tow_point,
-        vessel_position, vessel_velocity, line,
-    )  # fmt: skip
-    if tension > 0.0:
-        apply_point_force(
-            force,
-            torque,
-            positions,
-            0,
-            bridle[0],
-            bridle[1],
-            bridle[2],
+        pull = (line[LINE_FORCE], line[LINE_FORCE + 1], line[LINE_FORCE + 2])
+    else:
+        bridle, chord, tension, distance, _ = towline_at_bridle(
+            tip, rotation, velocities[0], angular_velocities[0], tow_point,
+            vessel_position, vessel_velocity, line,
+        )  # fmt: skip
+        if not tension > 0.0:  # slack
+            return force, torque, elements
+        pull = (
             tension * chord[0] / distance,
             tension * chord[1] / distance,
             tension * chord[2] / distance,
         )
+    apply_point_force(
+        force, torque, positions, 0, bridle[0], bridle[1], bridle[2], pull[0], pull[1], pull[2]
+    )
     return force, torque, elements
