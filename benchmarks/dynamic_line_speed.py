@@ -22,9 +22,11 @@ Timed, one after the other in this process:
 Printed: wall times, the ratio full run / MoorDyn alone (issue 13's target is at most
 1.3), with MoorDyn's initialisation on both sides and without it (a fixed cost of the
 line both pay), and the load average. Absolute times drift on a shared machine; compare
-the ratios, measured in the same run.
+the ratios, measured in the same run. Times are the process's CPU time (the run is one
+thread: ``NUMBA_NUM_THREADS=1``), which on a loaded machine does not count the time spent
+waiting for a core; ``--wall`` measures wall time instead.
 
-    NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/dynamic_line_speed.py [seconds] [segments]
+    NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/dynamic_line_speed.py [s] [segments] [--wall]
 """
 
 from __future__ import annotations
@@ -47,6 +49,9 @@ from ploughsim.engine.coupled_towline import CoupledDynamicTowline
 from ploughsim.engine.reduced import ReducedPlough
 
 DECK = "examples/towline_comparison.toml"
+#: The clock of every figure: this process's CPU time (on a shared machine, the wall time
+#: also counts the time spent waiting for a core); ``--wall`` takes the wall clock.
+CLOCK = time.process_time
 #: The phases of a full run that are timed: (owner, attribute, label).
 PHASES = (
     (simulation, "prepare_run_start", "run start"),
@@ -70,11 +75,11 @@ def timed(phases):
     for (owner, name, original), (*_, label) in zip(originals, phases, strict=True):
 
         def wrapper(*arguments, _original=original, _label=label, **keywords):
-            start = time.perf_counter()
+            start = CLOCK()
             try:
                 return _original(*arguments, **keywords)
             finally:
-                spent[_label][0] += time.perf_counter() - start
+                spent[_label][0] += CLOCK() - start
                 spent[_label][1] += 1
 
         setattr(owner, name, wrapper)
@@ -119,26 +124,29 @@ def moordyn_alone(scenario) -> dict:
     settings = build_dynamic_line(deck, None)
     line = CoupledDynamicTowline.from_settings(settings, step)
     try:
-        start = time.perf_counter()
+        start = CLOCK()
         line.start(vessel0, bridle0)
-        initialised = time.perf_counter()
+        initialised = CLOCK()
         for i in range(steps):
             shift = velocity * (i * step)
             line.advance(i * step, step, vessel0 + shift, velocity, bridle0 + shift, velocity)
-        stepped = time.perf_counter()
+        stepped = CLOCK()
         if not np.all(np.isfinite(line.force)):
             raise RuntimeError("MoorDyn alone returned a non-finite force")
     finally:
         line.close()
     result = {"init": initialised - start, "step": stepped - initialised}
     result["dtM"] = line.line.internal_time_step
+    result["c step"] = float("nan")
+    if getattr(moordyn_line, "moordyn_c_step", None) is None:  # (code before it had none)
+        return result
     for run in ("compile", "time"):  # the first call compiles c_steps (or loads it)
         other = CoupledDynamicTowline.from_settings(settings, step)
         try:
             other.start(vessel0, bridle0)
             depth = np.array([0.0, 0.0, other.line.water_depth])
             x = np.concatenate([bridle0 - depth, vessel0 - depth])
-            start = time.perf_counter()
+            start = CLOCK()
             status = c_steps(
                 moordyn_line.moordyn_c_step(),
                 other.line.system_address(),
@@ -149,7 +157,7 @@ def moordyn_alone(scenario) -> dict:
                 steps if run == "time" else 1,
                 step,
             )
-            result["c step"] = time.perf_counter() - start
+            result["c step"] = CLOCK() - start
             if status != 0:
                 raise RuntimeError(f"MoorDyn-C's step failed with code {status}")
         finally:
@@ -159,9 +167,9 @@ def moordyn_alone(scenario) -> dict:
 
 def full_run(scenario) -> dict:
     with timed(PHASES) as spent:
-        start = time.perf_counter()
+        start = CLOCK()
         results = ploughsim.simulate(scenario)
-        wall = time.perf_counter() - start
+        wall = CLOCK() - start
     if not results.completed:
         raise RuntimeError(results.termination)
     return {"wall": wall, **{label: value for label, (value, _) in spent.items()}}
@@ -211,10 +219,14 @@ def main(duration: float = 24.0, segments: int = 40) -> None:
         "co-simulation, MoorDyn's steps); Exudyn steps inside 'rows' and 'rest';\n"
         "elastic line: the compiled run with towline.kind = 'elastic' (no MoorDyn; its "
         "ratios are against the dynamic line's MoorDyn alone)"
-        f"\nload average at start {load[0]:.2f} {load[1]:.2f}, at end "
+        f"\n{'wall' if CLOCK is time.perf_counter else 'CPU'} times; load average at start "
+        f"{load[0]:.2f} {load[1]:.2f}, at end "
         f"{os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (2 cores)"
     )
 
 
 if __name__ == "__main__":
-    main(*(float(a) if i == 0 else int(a) for i, a in enumerate(sys.argv[1:])))
+    if "--wall" in sys.argv:
+        CLOCK = time.perf_counter
+    values = [a for a in sys.argv[1:] if a != "--wall"]
+    main(*(float(a) if i == 0 else int(a) for i, a in enumerate(values)))
