@@ -300,16 +300,17 @@ def test_energy_audit_balances_on_the_compiled_engine(flat_runs):
     ("deck", "changes"),
     [
         ("examples/flat_sand.toml", {"plough.skids.shoe_mount": "rigid"}),
-        # MoorDyn's line has no compiled law: the engine's Python load path
+        # MoorDyn's line: its held force in the compiled step, exchanged from the
+        # compiled loop between rows (tests/test_dynamic_line_fast_path.py)
         ("examples/towline_comparison.toml", {}),
     ],
-    ids=["rigid shoes", "dynamic MoorDyn line (Python loads)"],
+    ids=["rigid shoes", "dynamic MoorDyn line"],
 )
 def test_variants_match_exudyn(deck, changes):
-    """Rigid shoes (pitch coordinates held) and a MoorDyn line (Python loads), 10 s, same bar.
+    """Rigid shoes (pitch coordinates held) and a MoorDyn line, 10 s, same bar.
 
     Measured: rigid shoes 2e-10 of scale at most; dynamic line joint force 3e-5, depth
-    cylinder 5e-6, the rest below 3e-7.
+    cylinder 5e-6, the rest below 3e-7 (the same with the line's Python load path before).
     """
     scenario = ploughsim.load_scenario(deck).with_changes({**changes, "solver.duration": 10.0})
     _assert_histories_agree(_both_engines(scenario))
