@@ -303,14 +303,17 @@ def test_energy_audit_balances_on_the_compiled_engine(flat_runs):
         # MoorDyn's line: its held force in the compiled step, exchanged from the
         # compiled loop between rows (tests/test_dynamic_line_fast_path.py)
         ("examples/towline_comparison.toml", {}),
+        # in heave: the exchange from the Python co-simulation, the held force compiled
+        ("examples/towline_comparison.toml", {"vessel.heave_amplitude": "1 m"}),
     ],
-    ids=["rigid shoes", "dynamic MoorDyn line"],
+    ids=["rigid shoes", "dynamic MoorDyn line", "dynamic MoorDyn line in heave"],
 )
 def test_variants_match_exudyn(deck, changes):
     """Rigid shoes (pitch coordinates held) and a MoorDyn line, 10 s, same bar.
 
     Measured: rigid shoes 2e-10 of scale at most; dynamic line joint force 3e-5, depth
-    cylinder 5e-6, the rest below 3e-7 (the same with the line's Python load path before).
+    cylinder 5e-6, the rest below 3e-7 (the same with the line's Python load path before);
+    in 1 m of heave joint force 6e-4, depth cylinder 9e-5, tow force 2.4e-5.
     """
     scenario = ploughsim.load_scenario(deck).with_changes({**changes, "solver.duration": 10.0})
     _assert_histories_agree(_both_engines(scenario))
