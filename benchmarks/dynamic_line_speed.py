@@ -198,7 +198,7 @@ def main(duration: float = 24.0, segments: int = 40) -> None:
         f"({alone['c step'] / duration * 1e3:.1f} ms per simulated s)"
     )
     print(
-        f"{'(b) full run':<12} {'wall s':>7} {'start s':>7} {'(MD init)':>9} {'rows s':>7} "
+        f"{'(b) full run':<12} {'total s':>7} {'start s':>7} {'(MD init)':>9} {'rows s':>7} "
         f"{'compiled s':>10} {'rest s':>7} {'run/MD':>7} {'no init':>7}"
     )
     for engine, run in runs.items():
