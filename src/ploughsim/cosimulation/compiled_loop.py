@@ -13,7 +13,9 @@ go into a preallocated block that is handed to the run's stream when full
 (:meth:`ploughsim.output.stream.RunStream.append_block`). Python
 (:class:`ploughsim.cosimulation.recorder.Recorder`) takes the first state and any state
 where something happens: a check that fires, the ride-out event, a full trench buffer, a
-step that does not converge.
+step that does not converge. With a dynamic (MoorDyn) line (level, at constant speed)
+the compiled calls run between recorded instants and the rows are Python's
+(:mod:`ploughsim.engine.reduced.dynamic_line_steps`).
 
 What differs from the Python path: a stop request (Ctrl-C) is polled once a compiled call
 (`CALL_STEPS` steps at most, or a block of `BLOCK_ROWS` rows), and a run interrupted there
@@ -29,6 +31,7 @@ import numpy as np
 from ploughsim.cosimulation.divergence import OVERTURN_ANGLE, RUNAWAY_SPEED_FACTOR
 from ploughsim.cosimulation.recorder import INTERRUPTED, Recorder
 from ploughsim.cosimulation.step import EPISODE_GAP, CoSimulationStep
+from ploughsim.engine.coupled_towline import CoupledDynamicTowline
 from ploughsim.engine.reduced import ReducedPlough
 from ploughsim.engine.reduced import co_simulated_steps as steps_module
 from ploughsim.engine.reduced import row_channels as row
@@ -54,6 +57,12 @@ def compiled_loop_applies(engine, step: CoSimulationStep) -> bool:
         and not step.closed_loop.active
         and step.winch is None
         and step.vessel.straight_without_series
+        # a dynamic line's ends go to MoorDyn from a level tow point at constant speed
+        # (engine/reduced/dynamic_line_steps.py): no heave, no bollard pull
+        and (
+            step.vessel.straight_at_constant_speed
+            or not isinstance(step.model.towline, CoupledDynamicTowline)
+        )
         and engine.vessel_motion == step.vessel.motion
         and step.settings.record_every > 1
     )
@@ -125,6 +134,8 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
     route = tuple(np.ascontiguousarray(part, float) for part in step.closed_loop.route.segments)
     rows = np.empty((BLOCK_ROWS, row.ROW_WIDTH))
     row_count = np.zeros(1, dtype=np.int64)
+    # a dynamic line's rows are Python's: its compiled calls end at the recorded instants
+    dynamic_line = isinstance(step.model.towline, CoupledDynamicTowline)
 
     def store_rows() -> None:
         recorder.store_block(rows[: row_count[0]])
@@ -151,9 +162,12 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
         last_power_time = np.array([last_time])
         trench_count = np.array([trench.count], dtype=np.int64)
         checks[-1] = 1.0 if step.ridden_out else 0.0
+        count = min(steps - index, CALL_STEPS)
+        if dynamic_line:
+            count = min(count, every - index % every)
         taken, ending = engine.co_simulated_steps(
             index,
-            min(steps - index, CALL_STEPS),
+            count,
             (
                 trench_count,
                 vessel_state,
@@ -187,7 +201,7 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
             if not recorder(engine.state(time)):
                 return None
             return non_convergence(time, time_step)
-        python_state = ending == PYTHON_STATE
+        python_state = ending == PYTHON_STATE or (dynamic_line and index % every == 0)
         if recorder.output_error is not None:
             return None
     store_rows()
