@@ -154,13 +154,21 @@ class LastEvaluations:
 
 def bulk_loads_apply(model, floor) -> bool:
     """Whether a model's loads can be one compiled user function (:data:`BULK_LOADS`):
-    every law compiled and the heel on a cut trench profile."""
+    every law compiled and the heel on a cut trench profile. Not with a dynamic (MoorDyn)
+    line: the compiled engine holds its exchanged force in the kernel's line vector, the
+    Exudyn path applies it per element (its user function takes the elastic line's)."""
     # imported here: the compiled engine's package imports this module
+    from ploughsim.engine.coupled_towline import CoupledDynamicTowline
     from ploughsim.engine.reduced.plough_loads import compiled_case
     from ploughsim.model.trench import TrenchProfile
 
     trench = getattr(floor, "__self__", None)
-    return BULK_LOADS and isinstance(trench, TrenchProfile) and compiled_case(model)
+    return (
+        BULK_LOADS
+        and isinstance(trench, TrenchProfile)
+        and not isinstance(model.towline, CoupledDynamicTowline)
+        and compiled_case(model)
+    )
 
 
 def _body_load_function(evaluate: Callable, name=None, last: LastEvaluations | None = None):
