@@ -319,3 +319,153 @@ def test_a_local_cluster_closes_without_killing_its_workers(tmp_path):
         nanny_logger.removeHandler(handler)
     assert result["square"].values.tolist() == [0.0]
     assert not [message for message in messages if "killing" in message]
+
+
+# --- batches ------------------------------------------------------------------------------
+
+
+def test_batch_plan_cuts_the_pending_cases_into_consecutive_batches():
+    from ploughsim.studies.sweep import batch_plan
+
+    pending = [0, 1, 2, 4, 5, 7, 8, 9, 10, 11]  # 3 and 6 are already stored
+    assert batch_plan(pending, 2, 4) == [[0, 1, 2, 4], [5, 7, 8, 9], [10, 11]]
+    guided = batch_plan(list(range(337)), 2, None)
+    assert [i for batch in guided for i in batch] == list(range(337))  # all, in order, once
+    sizes = [len(batch) for batch in guided]
+    # guided: a quarter of what is left (2 workers), never under 337 / 32 -> 11, so the
+    # long batches go first and the last ones are short
+    assert sizes[:3] == [85, 63, 48] and sizes == sorted(sizes, reverse=True)
+    assert min(sizes[:-1]) == 11 and sizes[-1] <= 11
+    assert batch_plan([0, 1, 2], 2, None) == [[0], [1], [2]]
+    with pytest.raises(ValueError, match="batch_size must be at least 1"):
+        batch_plan(pending, 2, 0)
+
+
+@pytest.mark.parametrize("batch_size", [None, 4, 6])
+def test_batches_give_the_results_of_one_case_per_task(scheduler, tmp_path, batch_size):
+    # failing_case raises in one case and returns a bad value in another: inside a batch
+    # both are marked failed and the cases after them in the batch still run
+    common = {"scheduler": scheduler, "progress": False}
+    single = run_sweep(
+        failing_case, [DEPTH, SOIL], store=tmp_path / "single", batch_size=1, **common
+    )
+    batched = run_sweep(
+        failing_case, [DEPTH, SOIL], store=tmp_path / "batched", batch_size=batch_size, **common
+    )
+    assert batched.attrs["cases_failed"] == 2 and int((batched["status"] == "ok").sum()) == 4
+    assert ((batched["failure_reason"] != "") == (batched["status"] == "failed")).all()
+    # the cases are independent: bit for bit the same, failure reasons included
+    xr.testing.assert_equal(batched.drop_vars("wall_time"), single.drop_vars("wall_time"))
+
+
+class ChainCase:
+    """A case function with state along a batch: each point gives the index of the point
+    the same batch ran before it (-1 for a batch's first)."""
+
+    def start_batch(self):
+        previous = [-1]
+
+        def case(point):
+            before, previous[0] = previous[0], point["index"]
+            if point["index"] == 4:
+                raise RuntimeError("case 4 fails; the batch goes on")
+            return {"previous": float(before)}
+
+        return case
+
+    def __call__(self, point):
+        return self.start_batch()(point)
+
+
+def test_a_batch_carries_its_case_function_state_from_point_to_point(scheduler, tmp_path):
+    axis = SweepAxis("index", list(range(7)))
+    result = run_sweep(
+        ChainCase(), [axis], store=tmp_path, scheduler=scheduler, progress=False, batch_size=3
+    )
+    # batches [0 1 2] [3 4 5] [6]: state carried inside a batch, fresh at each batch's start,
+    # and kept over the failing case 4 (its point was seen before it raised)
+    previous = result["previous"].values
+    np.testing.assert_array_equal(previous, [-1, 0, 1, -1, np.nan, 4, -1])
+    assert str(result["status"].values[4]) == "failed"
+    assert str(result["failure_reason"].values[4]).startswith("RuntimeError: case 4 fails")
+
+
+def test_an_interrupt_inside_a_batch_keeps_the_cases_the_batch_finished(scheduler, tmp_path):
+    """One batch of six cases: the first three finish, the others are held; an interrupt
+    then finds the finished cases in the store (each stored as it finished, not with its
+    batch), and the resume runs the other three only."""
+    axis = SweepAxis("index", list(range(6)))
+    store = tmp_path / "store"
+    first_counter, second_counter = tmp_path / "first.txt", tmp_path / "second.txt"
+    release = tmp_path / "release"
+
+    def interrupt_after_three_cases():
+        deadline = time.monotonic() + HOLD_LIMIT
+        while time.monotonic() < deadline:
+            if len(list((store / CASES_FOLDER).glob("case-*.json"))) >= 3:
+                _thread.interrupt_main()
+                return
+            time.sleep(0.01)
+
+    watcher = threading.Thread(target=interrupt_after_three_cases, daemon=True)
+    watcher.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run_sweep(
+                functools.partial(
+                    counted_case, counter=first_counter, slow_from=3, release=release
+                ),
+                [axis],
+                store=store,
+                scheduler=scheduler,
+                progress=False,
+                batch_size=6,
+            )
+    finally:
+        release.touch()
+    watcher.join()
+    stored = {json.loads(p.read_text())["index"] for p in (store / CASES_FOLDER).glob("*.json")}
+    assert stored == {0, 1, 2}  # case 3 is held until after the interrupt
+    result = run_sweep(
+        functools.partial(counted_case, counter=second_counter),
+        [axis],
+        store=store,
+        scheduler=scheduler,
+        progress=False,
+        batch_size=6,
+    )
+    assert sorted(c["index"] for c in calls(second_counter)) == [3, 4, 5]
+    assert result["square"].values.tolist() == [float(i * i) for i in range(6)]
+
+
+def crashing_case(point):
+    """Case 2 takes its worker process down, as a crash in compiled code would."""
+    if point["index"] == 2:
+        os._exit(13)
+    return {"square": float(point["index"]) ** 2}
+
+
+def test_a_case_that_kills_its_worker_inside_a_batch_fails_alone(tmp_path):
+    import dask
+
+    # Dask retries a task whose worker died; with no retries the test needs two deaths:
+    # the batch's, then the crashing case's alone (the batch's other cases rerun singly).
+    # One task at a time on the worker: Dask counts a death against every task the worker
+    # holds, so a case queued behind the crashing one would be marked killed too.
+    config = {
+        "distributed.scheduler.allowed-failures": 0,
+        "distributed.scheduler.worker-saturation": 1.0,
+    }
+    with dask.config.set(config):
+        result = run_sweep(
+            crashing_case,
+            [SweepAxis("index", list(range(5)))],
+            store=tmp_path,
+            workers=1,
+            progress=False,
+            batch_size=5,
+        )
+    status = result["status"].values.tolist()
+    assert status == ["ok", "ok", "failed", "ok", "ok"]
+    assert "KilledWorker" in str(result["failure_reason"].values[2])
+    assert result["square"].values[[0, 1, 3, 4]].tolist() == [0.0, 1.0, 9.0, 16.0]

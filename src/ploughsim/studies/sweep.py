@@ -29,6 +29,16 @@ Execution uses ``dask.distributed``: a local cluster of single-threaded worker p
 by default (the engine holds the GIL, so threads would not run cases in parallel), or an
 existing cluster given by its scheduler address. Scripts that start a local cluster must
 guard their entry point with ``if __name__ == "__main__":`` since workers are spawned.
+
+Batches: each Dask task runs a *batch* of consecutive pending points, one after the other
+in one worker call (:func:`batch_plan`: a fixed ``batch_size``, or by default guided
+self-scheduling, large batches first and small ones last so that the workers finish
+together). A worker reports each case's record as the case finishes (a Dask event), and
+the client writes its case file then: the store's resume granularity stays one case, and
+a case that raises is marked failed while the batch goes on. A case function may carry
+state from one point of a batch to the next, e.g. a solution to warm-start from: if it
+has a ``start_batch()`` method, each batch calls it once and runs its points with the
+callable it returns (see :class:`ploughsim.route_assessment.node_solver.NodeCase`).
 """
 
 from __future__ import annotations
@@ -40,13 +50,14 @@ import itertools
 import json
 import math
 import os
+import queue
 import re
 import tempfile
 import time
 import traceback
 import uuid
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from contextlib import ExitStack
+from contextlib import ExitStack, suppress
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from importlib.metadata import version
@@ -81,6 +92,15 @@ BUILT_IN_ATTRIBUTES = (
     "cases_run",
     "created",
 )
+
+#: Guided batches: a batch takes 1/(GUIDED_SHARE x workers) of the points still to be
+#: batched, so that the last batches are short and the workers end together ...
+GUIDED_SHARE = 2
+#: ... but never fewer points than 1/(SMALLEST_SHARE x workers) of all the pending points,
+#: so that a sweep of many short cases is not cut into batches of one at its end.
+SMALLEST_SHARE = 16
+#: How often the client looks for an interrupt while it waits for records [s].
+POLL_INTERVAL = 0.1
 
 _CASE_FILE = re.compile(r"case-(\d+)-([0-9a-f]{12})\.json")
 _TRACEBACK_FRAMES = 3
@@ -186,6 +206,30 @@ def _run_case(case_function: Callable[[Point], Mapping[str, Any]], index: int, p
         error.__traceback__ = error.__traceback__.tb_next or error.__traceback__
         return _record(index, point, "failed", {}, failure_reason(error), start)
     return _record(index, point, "ok", outputs, "", start)
+
+
+def _run_batch(case_function, cases: list[tuple[int, Point]], topic: str) -> list[dict[str, Any]]:
+    """Run a batch of cases in order; each record is reported under ``topic`` as it is
+    done (the client stores it then) and all of them are returned at the end."""
+    start_batch = getattr(case_function, "start_batch", None)
+    function = case_function if start_batch is None else start_batch()
+    worker = _current_worker()
+    records = []
+    for index, point in cases:
+        record = _run_case(function, index, point)
+        if worker is not None:
+            worker.log_event(topic, record)
+        records.append(record)
+    return records
+
+
+def _current_worker():
+    from distributed import get_worker
+
+    try:
+        return get_worker()
+    except ValueError:  # called outside a worker (a test calling it directly)
+        return None
 
 
 def _record(index, point, status, outputs, reason, start: float | None) -> dict[str, Any]:
@@ -336,11 +380,51 @@ def _close_local_workers(cluster) -> None:
     cluster.sync(close_all, list(cluster.workers.values()))
 
 
+def _unsubscribe(client, topic: str) -> None:
+    # on the way out, after an interrupt too: a client that cannot reach its scheduler
+    # any more must not hide the error that brought us here
+    with suppress(Exception):
+        client.unsubscribe_topic(topic)
+
+
+def batch_plan(pending: Sequence[int], workers: int, batch_size: int | None) -> list[list[int]]:
+    """The pending case indices cut into consecutive batches, in the order they are sent.
+
+    With ``batch_size``, batches of that many cases. Without, guided self-scheduling
+    (Polychronopoulos & Kuck 1987, *IEEE Trans. Computers* C-36, 1425-1439): each batch
+    takes ``ceil(left / (GUIDED_SHARE * workers))`` of the ``left`` cases not yet batched,
+    at least ``ceil(len(pending) / (SMALLEST_SHARE * workers))``. Dask hands the batches
+    to the workers in the order they were submitted, so the long ones go first and the
+    short ones fill in at the end, whatever the cases cost.
+    """
+    if batch_size is not None and batch_size < 1:
+        raise ValueError(f"batch_size must be at least 1, got {batch_size}")
+    smallest = math.ceil(len(pending) / (SMALLEST_SHARE * workers))
+    batches, first = [], 0
+    while first < len(pending):
+        left = len(pending) - first
+        size = batch_size or max(math.ceil(left / (GUIDED_SHARE * workers)), smallest)
+        batches.append(list(pending[first : first + size]))
+        first += size
+    return batches
+
+
 def _compute(
-    case_function, points, pending, records, cases, provenance, *, workers, scheduler, progress
+    case_function,
+    points,
+    pending,
+    records,
+    cases,
+    provenance,
+    *,
+    workers,
+    scheduler,
+    progress,
+    batch_size,
 ):
-    """Run the pending cases on Dask, storing each record as it arrives; returns run info."""
-    from distributed import Client, LocalCluster, as_completed  # slow import: only when needed
+    """Run the pending cases on Dask in batches, storing each record as it arrives;
+    returns run info."""
+    from distributed import Client, LocalCluster  # slow import: only when needed
     from distributed.scheduler import KilledWorker
     from tqdm.auto import tqdm
 
@@ -357,12 +441,30 @@ def _compute(
             client = stack.enter_context(Client(cluster))
         else:
             client = stack.enter_context(Client(scheduler))
-        run = {"scheduler": scheduler or "local", "workers": len(client.nthreads())}
+        threads = client.nthreads()
+        run = {"scheduler": scheduler or "local", "workers": len(threads)}
         token = uuid.uuid4().hex[:8]  # unique keys: never reuse another sweep's results
-        futures = {
-            client.submit(_run_case, case_function, i, points[i], key=f"sweep-{token}-{i}"): i
-            for i in pending
-        }
+        topic = f"ploughsim-sweep-{token}"
+        # Records and finished batches arrive here, from Dask's threads, in any order.
+        arrivals: queue.SimpleQueue = queue.SimpleQueue()
+        client.subscribe_topic(topic, lambda event: arrivals.put(("record", event[1])))
+        stack.callback(_unsubscribe, client, topic)
+        batches: dict[str, list[int]] = {}  # by the key of its future
+
+        def submit(batch: list[int]):
+            future = client.submit(
+                _run_batch,
+                case_function,
+                [(i, points[i]) for i in batch],
+                topic,
+                key=f"sweep-{token}-{len(batches)}-{batch[0]}",
+            )
+            batches[future.key] = batch
+            future.add_done_callback(lambda done: arrivals.put(("batch", done)))
+            return future.key
+
+        plan = batch_plan(pending, max(1, sum(threads.values())), batch_size)
+        running = {submit(batch) for batch in plan}
         bar = stack.enter_context(
             tqdm(
                 total=len(points),
@@ -372,16 +474,15 @@ def _compute(
                 disable=not progress,
             )
         )
+        waiting = set(pending)  # not stored yet
         failed = sum(record["status"] == "failed" for record in records.values())
-        for future in as_completed(futures):
-            index = futures[future]
-            try:
-                record = future.result()
-            except KilledWorker as error:
-                # The case took its worker process down (a crash in compiled code, memory):
-                # that is the case's failure. Other errors (cluster lost) stop the sweep.
-                reason = failure_reason(error.with_traceback(None))  # client frames: no use
-                record = _record(index, points[index], "failed", {}, reason, None)
+
+        def store(record: dict[str, Any]) -> None:
+            nonlocal failed
+            index = record["index"]
+            if index not in waiting:
+                return  # sent twice: by its event and with its batch, or by a retried batch
+            waiting.discard(index)
             record["provenance_sha256"] = provenance  # known on the client only
             write_text_atomically(
                 _case_path(cases, index, points[index]), json.dumps(record, allow_nan=False)
@@ -390,9 +491,37 @@ def _compute(
             failed += record["status"] == "failed"
             bar.set_postfix(failed=failed, refresh=False)
             bar.update()
+
+        while running:
+            try:
+                kind, item = arrivals.get(timeout=POLL_INTERVAL)
+            except queue.Empty:
+                continue  # a pause in which Ctrl-C is seen
+            if kind == "record":
+                store(item)
+                continue
+            running.discard(item.key)
+            batch = batches[item.key]
+            try:
+                batch_records = item.result()
+            except KilledWorker as error:
+                left = [i for i in batch if i in waiting]
+                if len(batch) > 1:
+                    # One of the cases took the worker process down (a crash in compiled
+                    # code, memory) each time the batch ran: run those not stored one by
+                    # one, so that the crashing case alone is marked.
+                    running.update(submit([index]) for index in left)
+                else:
+                    # That is the case's failure. Other errors (cluster lost) stop the sweep.
+                    reason = failure_reason(error.with_traceback(None))  # client frames: no use
+                    for index in left:
+                        store(_record(index, points[index], "failed", {}, reason, None))
+                batch_records = []
+            for record in batch_records:
+                store(record)
             # Stored, so let the cluster forget it: otherwise a worker that dies later (a
             # crashing case) takes finished results with it and the scheduler recomputes them.
-            future.release()
+            item.release()
         if scheduler is None:  # only after a complete sweep: an interrupt leaves at once
             _close_local_workers(cluster)
         return run
@@ -504,6 +633,7 @@ def run_sweep(
     rerun_failed: bool = False,
     provenance: Mapping[str, Any] | None = None,
     output_attributes: Mapping[str, Mapping[str, str]] | None = None,
+    batch_size: int | None = None,
 ) -> xr.Dataset:
     """Run ``case_function`` at every point of the product of ``axes`` and label the results.
 
@@ -514,7 +644,10 @@ def run_sweep(
         ``outputs`` maps output names to numbers, strings or small 1-D numeric arrays
         (an :class:`xarray.DataArray`, a ``(dim, values)`` tuple, or a plain array whose
         dimension is then ``<name>_index``). It runs in worker processes, so it must be a
-        picklable top-level function or a :func:`functools.partial` of one.
+        picklable top-level function or a :func:`functools.partial` of one (or an
+        instance of a top-level class). With a ``start_batch()`` method, each batch runs
+        its points, in order, with the callable that method returns (see the module
+        docstring).
     axes
         The swept dimensions, in the order of the Dataset's dimensions.
     store
@@ -540,6 +673,10 @@ def run_sweep(
         base deck, settings), not timestamps.
     output_attributes
         Variable attributes per output name, e.g. ``{"tow_force": {"units": "N"}}``.
+    batch_size
+        Cases per Dask task; default guided batches (:func:`batch_plan`). ``1`` sends
+        every case as a task of its own. Cases of a batch run one after the other in one
+        worker call, each still stored as it finishes.
 
     Returns
     -------
@@ -570,6 +707,8 @@ def run_sweep(
         raise ValueError("workers sets the size of a local cluster; omit it with scheduler")
     if workers is not None and workers < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
+    if batch_size is not None and batch_size < 1:
+        raise ValueError(f"batch_size must be at least 1, got {batch_size}")
     if clash := sorted(set(provenance or {}) & set(BUILT_IN_ATTRIBUTES)):
         raise ValueError(f"provenance must not set the sweep's own attributes {clash}")
     store = Path(store)
@@ -598,6 +737,7 @@ def run_sweep(
             workers=workers,
             scheduler=scheduler,
             progress=progress,
+            batch_size=batch_size,
         )
 
     dataset = _assemble(axes, records, output_attributes)
