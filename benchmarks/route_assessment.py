@@ -9,16 +9,22 @@ The route is 10 km in three units (sand, soft clay, firm clay), with a 25 deg be
 10 m fall over about 1 km, a bollard pull that slows the tow in the firm clay, two target
 sections; stations every 10 m (1001 stations). Printed: wall time, stations, steady
 solves (table nodes), and for Monte Carlo the wall time on 1 and 2 local Dask workers
-and their ratio. Measured in one run, on whatever else the machine is doing.
+(``--workers``) and their ratio, each split into the node solves on Dask (cluster start
+included; the sum of the solves' own wall times beside it) and the rest, which runs in
+this process whatever the workers (finding the nodes each case needs, interpolating every
+case, the dataset): the part that bounds the ratio. Measured in one run, on whatever else
+the machine is doing (the load average is printed).
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import tempfile
 import time
 from pathlib import Path
+from unittest import mock
 
 DECK = """\
 title = "benchmark: 10 km route, three units"
@@ -113,6 +119,31 @@ def write_benchmark_deck(folder: Path, bollard_pull: str = "75 tf") -> Path:
     return folder / "deck.toml"
 
 
+def _timed_node_solves(phases: dict):
+    """The Dask node solve of the assessment, its wall time put in ``phases["nodes"]``."""
+    from ploughsim.route_assessment import assessment
+
+    solve = assessment.solve_nodes_on_dask
+
+    def timed(*args, **kwargs):
+        start = time.perf_counter()
+        try:
+            return solve(*args, **kwargs)
+        finally:
+            phases["nodes"] = time.perf_counter() - start
+
+    # instrumentation only: the same function, timed where the assessment calls it
+    return mock.patch.object(assessment, "solve_nodes_on_dask", timed)
+
+
+def _solve_seconds(store: Path) -> float:
+    """Sum of the node solves' own wall times on the workers [s]."""
+    import xarray as xr
+
+    with xr.open_dataset(store / "sweep.nc") as sweep:
+        return float(sweep["wall_time"].sum())
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--realisations", type=int, default=200)
@@ -120,10 +151,14 @@ def main() -> None:
     parser.add_argument(
         "--bollard-pull", default="75 tf", help='e.g. "90 tf": no unit is then limited'
     )
+    parser.add_argument(
+        "--workers", default="1,2", help="local Dask worker counts to run, e.g. 1,2 or 2"
+    )
     arguments = parser.parse_args()
     from ploughsim.deck.loader import load_scenario
     from ploughsim.route_assessment.assessment import assess_route
 
+    print(f"load average {os.getloadavg()}")
     with tempfile.TemporaryDirectory() as folder:
         scenario = load_scenario(write_benchmark_deck(Path(folder), arguments.bollard_pull))
         start = time.perf_counter()
@@ -137,20 +172,22 @@ def main() -> None:
         if arguments.skip_monte_carlo:
             return
         times = {}
-        for workers in (1, 2):
+        for workers in (int(w) for w in arguments.workers.split(",")):
+            phases: dict[str, float] = {}
+            store = Path(folder) / f"nodes_{workers}"
             start = time.perf_counter()
-            data = assess_route(
-                scenario,
-                arguments.realisations,
-                workers=workers,
-                store=Path(folder) / f"nodes_{workers}",
-            )
+            with _timed_node_solves(phases):
+                data = assess_route(scenario, arguments.realisations, workers=workers, store=store)
             times[workers] = time.perf_counter() - start
             print(
                 f"Monte Carlo, {arguments.realisations} realisations, {workers} worker(s): "
-                f"{data.attrs['solved_nodes']} nodes, {times[workers]:.1f} s wall"
+                f"{data.attrs['solved_nodes']} nodes, {times[workers]:.1f} s wall: node "
+                f"solves on Dask {phases['nodes']:.1f} s (the solves themselves "
+                f"{_solve_seconds(store):.1f} s), the rest in this process "
+                f"{times[workers] - phases['nodes']:.1f} s; load average {os.getloadavg()}"
             )
-        print(f"2 workers against 1: {times[1] / times[2]:.2f}x")
+        if {1, 2} <= set(times):
+            print(f"2 workers against 1: {times[1] / times[2]:.2f}x")
 
 
 if __name__ == "__main__":

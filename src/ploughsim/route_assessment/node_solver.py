@@ -1,17 +1,20 @@
 """Solve the table's nodes: in this process, or as a sweep on the Dask runner.
 
 The nodes are independent steady solves, so they are the unit of parallel work: the
-Monte Carlo realisations then only interpolate among them. On Dask the nodes are one
-axis of :func:`ploughsim.studies.sweep.run_sweep` (case store, resume, failed cases
-marked), the worker rebuilding the scenario from its canonical JSON.
+Monte Carlo realisations then only interpolate among them. Both paths solve the nodes in
+one order (:func:`warm_order`) with one :class:`WarmNodeSolver`, which warm-starts each
+node from the solution of the node before it when both lie on the same bed. On Dask the
+nodes are one axis of :func:`ploughsim.studies.sweep.run_sweep` (case store, resume,
+failed cases marked) in that order; each batch of consecutive nodes runs on one worker
+with a solver of its own (:class:`NodeCase`), so only a batch's first node starts cold.
 """
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -37,60 +40,118 @@ def _node_arguments(problem, key) -> tuple:
     return soil, along, 0.0, float(np.clip(depth, plough.minimum_depth, plough.maximum_depth))
 
 
+def warm_order(keys) -> list:
+    """The node keys ``(unit, ln m, slope along, depth)`` in solving order: same bed and
+    depth in turn (unit, slope, depth, strength), so that each warm-starts the next."""
+    return sorted(keys, key=lambda key: (key[0], key[2], key[3], key[1]))
+
+
+def _bed(key) -> tuple:
+    # across slopes or depths a warm start was measured to cost more than a cold one (on a
+    # slope the heights at the layback move by metres): only the same (slope, depth) warm-starts
+    return tuple(key[2:])
+
+
+class WarmNodeSolver:
+    """Solves nodes one after another, each from the last one's steady state when the
+    two share their bed (:func:`_bed` of the keys), else cold.
+
+    Parameters
+    ----------
+    scenario
+        The route's base scenario.
+    limits
+        The spread's limits.
+    shallowest
+        The plough's shallowest depth of steady towing [m].
+    """
+
+    def __init__(self, scenario: Scenario, limits: SpreadLimits, shallowest: float):
+        self.scenario, self.limits, self.shallowest = scenario, limits, shallowest
+        self.last = None  # the last node's steady state
+        self.bed = None  # and its bed
+
+    def solve(self, arguments, bed) -> dict[str, float]:
+        """The channels of the node of ``arguments`` (soil, slope along and across,
+        depth) on ``bed``."""
+        values, self.last = solve_node(
+            self.scenario,
+            *arguments,
+            self.limits,
+            self.last if self.bed is not None and self.bed == bed else None,
+            self.shallowest,
+        )
+        self.bed = bed
+        return values
+
+
 def solve_nodes_here(problem, keys) -> dict:
     """Solve each node key in this process."""
-    values, last, previous = {}, None, None
-    # same bed and depth in turn (unit, slope, depth, strength): each warm-starts the
-    # next; across slopes or depths a warm start was measured to cost more than a cold
-    # one (on a slope the heights at the layback move by metres)
-    for key in sorted(keys, key=lambda key: (key[0], key[2], key[3], key[1])):
-        same_bed = previous is not None and previous[2:] == key[2:]
-        values[key], last = solve_node(
-            problem.scenario,
-            *_node_arguments(problem, key),
-            problem.limits,
-            last if same_bed else None,
-            problem.plough.minimum_depth,
+    solver = WarmNodeSolver(problem.scenario, problem.limits, problem.plough.minimum_depth)
+    return {key: solver.solve(_node_arguments(problem, key), _bed(key)) for key in warm_order(keys)}
+
+
+@dataclass(frozen=True)
+class NodeCase:
+    """Dask case function: solve node ``point['node']`` of the JSON list ``nodes``, each
+    entry ``[arguments, bed]``; a batch (:meth:`start_batch`) solves its nodes in turn
+    with one :class:`WarmNodeSolver`, a single call cold.
+
+    The deck travels as its canonical JSON and is read once per batch."""
+
+    deck_json: str
+    deck_source: str
+    nodes: str
+    limits: tuple
+    shallowest: float
+
+    def start_batch(self):
+        """The callable that solves a batch's nodes, warm-starting along the batch."""
+        solver = WarmNodeSolver(
+            Scenario.from_canonical_json(self.deck_json, self.deck_source),
+            SpreadLimits(*self.limits),
+            self.shallowest,
         )
-        previous = key
-    return values
+        nodes = json.loads(self.nodes)
+
+        def solve(point) -> dict[str, float]:
+            arguments, bed = nodes[int(point["node"])]
+            return solver.solve(arguments, tuple(bed))
+
+        return solve
+
+    def __call__(self, point) -> dict[str, float]:
+        return self.start_batch()(point)
 
 
-def node_case(
-    point, deck_json: str, deck_source: str, nodes: str, limits: tuple, shallowest: float
-) -> dict:
-    """Dask case: solve node ``point['node']`` of the JSON list ``nodes``."""
-    scenario = Scenario.from_canonical_json(deck_json, deck_source)
-    soil, along, across, depth = json.loads(nodes)[int(point["node"])]
-    limits = SpreadLimits(*limits)
-    return solve_node(scenario, soil, along, across, depth, limits, None, shallowest)[0]
-
-
-def solve_nodes_on_dask(problem, keys, store: Path, workers, scheduler, progress) -> dict:
-    """Solve the node keys as a sweep in ``store`` (resumable) on a Dask cluster."""
-    from ploughsim.studies.sweep import SweepAxis, run_sweep, scenario_provenance
-
-    keys = sorted(keys)
-    nodes = json.dumps([_node_arguments(problem, key) for key in keys])
+def node_case(problem, keys) -> NodeCase:
+    """The Dask case function of the node keys, in the order given (node i: ``keys[i]``)."""
     limits = problem.limits
-    case = functools.partial(
-        node_case,
-        deck_json=problem.scenario.canonical_json,
-        deck_source=str(problem.scenario.source or ""),
-        nodes=nodes,
-        limits=(
+    return NodeCase(
+        problem.scenario.canonical_json,
+        str(problem.scenario.source or ""),
+        json.dumps([[_node_arguments(problem, key), _bed(key)] for key in keys]),
+        (
             limits.bollard_pull,
             limits.render_tension,
             limits.rated_tow_force,
             limits.set_speed,
             limits.minimum_useful_speed,
         ),
-        shallowest=problem.plough.minimum_depth,
+        problem.plough.minimum_depth,
     )
+
+
+def solve_nodes_on_dask(problem, keys, store: Path, workers, scheduler, progress) -> dict:
+    """Solve the node keys as a sweep in ``store`` (resumable) on a Dask cluster."""
+    from ploughsim.studies.sweep import SweepAxis, run_sweep, scenario_provenance
+
+    keys = warm_order(keys)
+    case = node_case(problem, keys)
     provenance = {
         **scenario_provenance(problem.scenario),
         "study": "route_nodes",
-        "nodes_sha256": hashlib.sha256(nodes.encode()).hexdigest(),
+        "nodes_sha256": hashlib.sha256(case.nodes.encode()).hexdigest(),
     }
     dataset = run_sweep(
         case,
