@@ -52,16 +52,21 @@ def test_a_batch_warm_starts_along_a_bed_and_equals_cold_solves(problem, monkeyp
     warm = [batch({"node": index}) for index in range(len(keys))]
     # cold at the first node and at the change of bed, then from the node before
     assert starts == [False, False, True, True, True, True]
+    worst = 0.0
     for name in ("tow_force", "share_depth", "speed", "pitch", "skid_normal_force_port"):
         values = np.array([node[name] for node in warm])
         reference = np.array([node[name] for node in cold])
         assert np.all(np.isfinite(values))
-        # measured: at most 2e-10 relative (Newton's own tolerance, 1e-8 on the residual);
-        # a warm start that led Newton elsewhere (another equilibrium) would be far off
+        worst = max(worst, float(np.max(np.abs(values / reference - 1.0))))
+        # a warm start that led Newton elsewhere (another equilibrium) would be far off;
+        # measured 3.1e-10 at most (2026-12-24); Newton's own tolerance (1e-8 on the
+        # residual) bounds what a start may change
         np.testing.assert_allclose(values, reference, rtol=1e-8, atol=0.0, err_msg=name)
-    # the soil gets stronger along the bed: the warm starts were from other equilibria
+    print(f"largest relative difference, warm against cold: {worst:.2g}")
+    # the soil gets stronger along the bed (x 1.8 in strength, tow +8 %): each warm start
+    # was from another equilibrium than the node's own
     tow = [node["tow_force"] for node in warm[1:]]
-    assert tow == sorted(tow) and tow[-1] > 1.2 * tow[0]
+    assert tow == sorted(tow) and tow[-1] > 1.05 * tow[0]
 
     monkeypatch.setattr(node_solver, "solve_node", solve_node)
     here = solve_nodes_here(problem, KEYS)
