@@ -1,21 +1,32 @@
 """Many runs of one mechanism at once: :func:`simulate_many`, in parallel on the local cores.
 
-Each case runs in a worker process of its own interpreter (``spawn``): the Exudyn engine
-calls the force laws through Python user functions, which hold the interpreter lock, so
-threads of one process would take turns rather than run together. A worker receives its
-scenario as canonical JSON (:meth:`ploughsim.deck.loader.Scenario.from_canonical_json`,
-the text a study's Dask worker receives too), runs it with
-:func:`ploughsim.simulation.simulate`, and returns the results loaded in memory. Workers
-are started once and reused, so their imports and the numba cache load are paid once per
-worker, not per case.
+The cases run in processes, not threads: the Exudyn engine calls the force laws through
+Python user functions, which hold the interpreter lock, so threads of one process would
+take turns rather than run together. With ``workers = n`` the calling process is one of
+the n: it runs cases itself, with its imports and compiled (numba) code already loaded,
+while ``n - 1`` helper processes of their own interpreter (``spawn``) start up and then
+take cases too. A helper receives its scenario as canonical JSON
+(:meth:`ploughsim.deck.loader.Scenario.from_canonical_json`, the text a study's Dask
+worker receives too), runs it with :func:`ploughsim.simulation.simulate`, and returns the
+results loaded in memory. Helpers are started once and reused, so their imports and the
+numba cache load are paid once per helper, not per case.
+
+Cases are handed out one at a time from a shared list (helpers from its front, the
+calling process from its back), a helper's next case as soon as its last one is done:
+whatever the cases cost, the processes finish within about one case of each other.
+Measured (``benchmarks/simulate_many.py``, README "Python API"): the helpers' start-up
+(a fresh interpreter importing ploughsim, Exudyn and the numba cache), which the calling
+process no longer waits for, was what held 64 cases of 5 s below 1.8x on 2 cores.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import os
+import threading
+from collections import deque
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 
 from tqdm.auto import tqdm
@@ -44,6 +55,56 @@ def _run_case(deck_json: str, deck_source: str) -> Results:
     return results
 
 
+class _Dispatch:
+    """The cases not yet started, shared by the calling process and the helpers' pool.
+
+    A helper gets its next case from a callback the moment its last one is done (the
+    pool's own thread runs it), so it never waits for the calling process, which is busy
+    with a case of its own most of the time.
+    """
+
+    def __init__(self, pool: ProcessPoolExecutor, cases: list[tuple[str, str]], bar):
+        self.pool, self.cases, self.bar = pool, cases, bar
+        self.lock = threading.Lock()
+        self.left = deque(range(len(cases)))
+        self.futures: dict[int, Future] = {}
+
+    def stop(self) -> None:
+        """Give out no more cases (before the pool shuts down, on an error too)."""
+        with self.lock:
+            self.left.clear()
+
+    def take_here(self) -> int | None:
+        """The next case for the calling process (from the back), None when all are out."""
+        with self.lock:
+            return self.left.pop() if self.left else None
+
+    def feed(self, done: Future | None = None) -> None:
+        """Give a helper the next case from the front (``done``: its last case)."""
+        if done is not None:
+            self.bar.update()
+            if isinstance(done.exception(), BrokenProcessPool):
+                return  # the pool is gone: reported when the results are collected
+        with self.lock:
+            if not self.left:
+                return
+            index = self.left.popleft()
+            try:
+                future = self.pool.submit(_run_case, *self.cases[index])
+            except BrokenProcessPool:  # reported when the results are collected
+                self.left.appendleft(index)
+                return
+            self.futures[index] = future
+        future.add_done_callback(self.feed)
+
+
+def _run_here(cases, index: int, results: list, failures: dict) -> None:
+    try:
+        results[index] = _run_case(*cases[index])
+    except Exception as error:  # noqa: BLE001 - reported by the caller, by case
+        failures[index] = error
+
+
 def simulate_many(
     scenarios: Sequence[Scenario], workers: int | None = None, progress: bool = False
 ) -> list[Results]:
@@ -55,10 +116,11 @@ def simulate_many(
         The cases. Any decks may be mixed; a batch pays off for many short runs of one
         plough (the workers' start-up is shared).
     workers
-        Worker processes; default the machine's cores (at most the number of cases).
-        ``1`` runs the cases one after the other in this process, with no worker. With
-        more, a script must call this under ``if __name__ == "__main__":``, since each
-        worker starts by importing the main script.
+        Processes running cases; default the machine's cores (at most the number of
+        cases). This process is one of them: ``1`` runs the cases one after the other
+        here, with no helper. With more, a script must call this under
+        ``if __name__ == "__main__":``, since each helper process starts by importing
+        the main script.
     progress
         Show a progress bar over the cases.
 
@@ -82,24 +144,28 @@ def simulate_many(
     failures: dict[int, BaseException] = {}
     try:
         if count == 1:
-            for index, case in enumerate(cases):
-                try:
-                    results[index] = _run_case(*case)
-                except Exception as error:  # noqa: BLE001 - reported below, by case
-                    failures[index] = error
+            for index in range(len(cases)):
+                _run_here(cases, index, results, failures)
                 bar.update()
         else:
             context = multiprocessing.get_context("spawn")
-            with ProcessPoolExecutor(count, mp_context=context) as pool:
-                futures = [pool.submit(_run_case, *case) for case in cases]
-                for index, future in enumerate(futures):
+            with ProcessPoolExecutor(count - 1, mp_context=context) as pool:
+                dispatch = _Dispatch(pool, cases, bar)
+                try:
+                    for _ in range(count - 1):
+                        dispatch.feed()
+                    while (index := dispatch.take_here()) is not None:
+                        _run_here(cases, index, results, failures)
+                        bar.update()
+                finally:
+                    dispatch.stop()  # an interrupt: the helpers finish their case and go
+                for index, future in sorted(dispatch.futures.items()):
                     try:
                         results[index] = future.result()
                     except BrokenProcessPool as error:
                         raise BatchCaseError(WORKER_LOST) from error
                     except Exception as error:  # noqa: BLE001 - reported below, by case
                         failures[index] = error
-                    bar.update()
     finally:
         bar.close()
     if failures:
