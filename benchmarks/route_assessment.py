@@ -136,6 +136,14 @@ def _timed_node_solves(phases: dict):
     return mock.patch.object(assessment, "solve_nodes_on_dask", timed)
 
 
+def _children_cpu() -> float:
+    """CPU time of the ended child processes of this one [s]."""
+    import resource
+
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def _solve_seconds(store: Path) -> float:
     """Sum of the node solves' own wall times on the workers [s]."""
     import xarray as xr
@@ -171,23 +179,35 @@ def main() -> None:
         )
         if arguments.skip_monte_carlo:
             return
-        times = {}
+        times, cpus = {}, {}
         for workers in (int(w) for w in arguments.workers.split(",")):
             phases: dict[str, float] = {}
             store = Path(folder) / f"nodes_{workers}"
-            start = time.perf_counter()
+            start, cpu, workers_cpu = time.perf_counter(), time.process_time(), _children_cpu()
             with _timed_node_solves(phases):
                 data = assess_route(scenario, arguments.realisations, workers=workers, store=store)
             times[workers] = time.perf_counter() - start
+            # CPU times do not depend on the load: this process's is the serial part's own
+            # cost (it idles while the workers solve), the workers' the solves' and their
+            # start-up (counted once the local cluster's worker processes have ended)
+            cpu, workers_cpu = time.process_time() - cpu, _children_cpu() - workers_cpu
+            cpus[workers] = (cpu, workers_cpu)
             print(
                 f"Monte Carlo, {arguments.realisations} realisations, {workers} worker(s): "
                 f"{data.attrs['solved_nodes']} nodes, {times[workers]:.1f} s wall: node "
                 f"solves on Dask {phases['nodes']:.1f} s (the solves themselves "
                 f"{_solve_seconds(store):.1f} s), the rest in this process "
-                f"{times[workers] - phases['nodes']:.1f} s; load average {os.getloadavg()}"
+                f"{times[workers] - phases['nodes']:.1f} s; CPU time: this process "
+                f"{cpu:.1f} s, the workers {workers_cpu:.1f} s; load average {os.getloadavg()}"
             )
         if {1, 2} <= set(times):
             print(f"2 workers against 1: {times[1] / times[2]:.2f}x")
+            serial, solves = cpus[1]
+            print(
+                "on two free cores (from the CPU times, the solves evenly shared): "
+                f"{(serial + solves) / (serial + cpus[2][1] / 2):.2f}x; with no serial part "
+                f"{2 * solves / cpus[2][1]:.2f}x"
+            )
 
 
 if __name__ == "__main__":

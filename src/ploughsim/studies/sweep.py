@@ -391,7 +391,9 @@ def batch_plan(pending: Sequence[int], workers: int, batch_size: int | None) -> 
     """The pending case indices cut into consecutive batches, in the order they are sent.
 
     With ``batch_size``, batches of that many cases. Without, guided self-scheduling
-    (Polychronopoulos & Kuck 1987, *IEEE Trans. Computers* C-36, 1425-1439): each batch
+    (Polychronopoulos & Kuck 1987, *IEEE Trans. Computers* C-36, 1425-1439) with half its
+    share per batch, as factoring takes (Hummel, Schonberg & Flynn 1992, *Commun. ACM*
+    35(8), 90-101): each batch
     takes ``ceil(left / (GUIDED_SHARE * workers))`` of the ``left`` cases not yet batched,
     at least ``ceil(len(pending) / (SMALLEST_SHARE * workers))``. Dask hands the batches
     to the workers in the order they were submitted, so the long ones go first and the
