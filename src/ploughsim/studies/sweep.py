@@ -465,7 +465,12 @@ def _compute(
             future.add_done_callback(lambda done: arrivals.put(("batch", done)))
             return future.key
 
-        plan = batch_plan(pending, max(1, sum(threads.values())), batch_size)
+        slots = sum(threads.values())
+        if slots == 0 and batch_size is None:
+            # a scheduler with no workers yet (they join later): guided batches cut for
+            # one worker would give half the cases to the first to join; one case a task
+            batch_size = 1
+        plan = batch_plan(pending, max(1, slots), batch_size)
         running = {submit(batch) for batch in plan}
         bar = stack.enter_context(
             tqdm(
@@ -676,8 +681,9 @@ def run_sweep(
     output_attributes
         Variable attributes per output name, e.g. ``{"tow_force": {"units": "N"}}``.
     batch_size
-        Cases per Dask task; default guided batches (:func:`batch_plan`). ``1`` sends
-        every case as a task of its own. Cases of a batch run one after the other in one
+        Cases per Dask task; default guided batches (:func:`batch_plan`) for the worker
+        threads the cluster has when the sweep starts (one case a task if it has none
+        yet). ``1`` sends every case as a task of its own. Cases of a batch run one after the other in one
         worker call, each still stored as it finishes.
 
     Returns
