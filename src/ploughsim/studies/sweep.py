@@ -683,8 +683,8 @@ def run_sweep(
     batch_size
         Cases per Dask task; default guided batches (:func:`batch_plan`) for the worker
         threads the cluster has when the sweep starts (one case a task if it has none
-        yet). ``1`` sends every case as a task of its own. Cases of a batch run one after the other in one
-        worker call, each still stored as it finishes.
+        yet). ``1`` sends every case as a task of its own. Cases of a batch run one after
+        the other in one worker call, each still stored as it finishes.
 
     Returns
     -------
