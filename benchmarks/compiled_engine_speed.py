@@ -37,7 +37,12 @@ import numpy as np
 import ploughsim
 import ploughsim.cosimulation.compiled_loop as compiled_loop
 from ploughsim.engine.reduced import ReducedPlough
-from ploughsim.engine.reduced.compiled_step import residual, run_steps, step_loads
+from ploughsim.engine.reduced.compiled_step import (
+    iteration_storage,
+    residual,
+    run_steps,
+    step_loads,
+)
 from ploughsim.engine.reduced.equations import tree_kinematics
 from ploughsim.engine.reduced.plough import ReducedPlough as _Engine
 
@@ -128,8 +133,7 @@ def compiled_floor(engine: ReducedPlough, count: int) -> float:
             engine.settings.time_step,
             steps,
             *arguments,
-            np.zeros((11, 11)),
-            np.zeros(1),
+            *iteration_storage(),
             np.zeros(5, dtype=np.int64),
         )
 

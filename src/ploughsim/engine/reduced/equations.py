@@ -64,6 +64,9 @@ ANCESTORS[:, :7] = True
 ANCESTORS[0, 6] = False
 ANCESTORS[2, 7] = ANCESTORS[4, 7] = ANCESTORS[4, 9] = True
 ANCESTORS[3, 8] = ANCESTORS[5, 8] = ANCESTORS[5, 10] = True
+#: _ORIGIN_BODY[k]: the body whose reference point o_k the axis of coordinate k passes
+#: through (the translations' entries unused).
+_ORIGIN_BODY = np.array([0, 0, 0, 0, 0, 0, 1, 2, 3, 4, 5], dtype=np.int64)
 
 
 @compiled
@@ -151,11 +154,63 @@ def tree_kinematics(q, rates, ancestors, pivot, hinges, pins):
     velocities (6, 3), bias (6, 6) (linear then angular acceleration at zero
     :math:`\\ddot q`) [m, -, -, m/s, rad/s, m/s2 and rad/s2].
     """
-    positions = np.zeros((6, 3))
-    rotations = np.zeros((6, 3, 3))
-    work = np.zeros((3, 3))
-    yaw_rotation = np.eye(3)
-    _turn(np.eye(3), 2, q[5], yaw_rotation)
+    kinematics = kinematics_workspace()
+    tree_kinematics_into(q, rates, ancestors, pivot, hinges, pins, kinematics)
+    return kinematics[:6]
+
+
+@compiled
+def kinematics_workspace():
+    """Zeroed arrays for :func:`tree_kinematics_into`: its six outputs, then scratch."""
+    return kinematics_views(np.zeros(KINEMATICS_SIZE))
+
+
+#: Floats of :func:`kinematics_views`' arrays.
+KINEMATICS_SIZE = 18 + 54 + 396 + 18 + 18 + 36 + 18 + 99
+
+
+@compiled
+def kinematics_views(buffer):
+    """:func:`tree_kinematics_into`'s arrays as views of one zeroed ``buffer``
+    (:data:`KINEMATICS_SIZE` floats): positions (6, 3), rotations (6, 3, 3), jacobians
+    (6, 6, 11), velocities (6, 3), angular velocities (6, 3), bias (6, 6), then scratch:
+    two frames (2, 3, 3) and the axes, their carriers' angular velocities and their rates
+    (3, 11, 3). One allocation instead of a dozen per evaluation."""
+    shapes_end = 0
+    positions = buffer[shapes_end : shapes_end + 18].reshape((6, 3))
+    shapes_end += 18
+    rotations = buffer[shapes_end : shapes_end + 54].reshape((6, 3, 3))
+    shapes_end += 54
+    jacobians = buffer[shapes_end : shapes_end + 396].reshape((6, 6, 11))
+    shapes_end += 396
+    velocities = buffer[shapes_end : shapes_end + 18].reshape((6, 3))
+    shapes_end += 18
+    angular_velocities = buffer[shapes_end : shapes_end + 18].reshape((6, 3))
+    shapes_end += 18
+    bias = buffer[shapes_end : shapes_end + 36].reshape((6, 6))
+    shapes_end += 36
+    frames = buffer[shapes_end : shapes_end + 18].reshape((2, 3, 3))
+    shapes_end += 18
+    axes = buffer[shapes_end : shapes_end + 99].reshape((3, 11, 3))
+    return positions, rotations, jacobians, velocities, angular_velocities, bias, frames, axes
+
+
+@compiled
+def tree_kinematics_into(q, rates, ancestors, pivot, hinges, pins, kinematics):
+    """:func:`tree_kinematics` written into ``kinematics`` (:func:`kinematics_workspace`).
+
+    The Jacobians' entries outside ``ancestors`` are never written: they stay the zeros
+    the workspace starts with, so a workspace is reused from evaluation to evaluation.
+    """
+    positions, rotations, jacobians, velocities, angular_velocities, bias, frames, scratch = (
+        kinematics
+    )
+    yaw_rotation, work = frames[0], frames[1]
+    # R_z(yaw), as _turn gives it from the identity
+    c, s = math.cos(q[5]), math.sin(q[5])
+    yaw_rotation[0, 0], yaw_rotation[0, 1], yaw_rotation[0, 2] = c, -s, 0.0
+    yaw_rotation[1, 0], yaw_rotation[1, 1], yaw_rotation[1, 2] = s, c, 0.0
+    yaw_rotation[2, 0], yaw_rotation[2, 1], yaw_rotation[2, 2] = 0.0, 0.0, 1.0
     _turn(yaw_rotation, 1, -q[4], work)
     _turn(work, 0, q[3], rotations[0])
     positions[0, 0], positions[0, 1], positions[0, 2] = q[0], q[1], q[2]
@@ -168,9 +223,8 @@ def tree_kinematics(q, rates, ancestors, pivot, hinges, pins):
         _turn(rotations[arm], 1, q[9 + side], rotations[shoe])
         _place(positions, rotations, arm, shoe, pins[side])
 
-    # axis a_k of each rotational coordinate, and the body whose reference point is o_k
-    axes = np.zeros((11, 3))
-    origin_body = np.zeros(11, dtype=np.int64)
+    # axis a_k of each rotational coordinate; the body whose reference point is o_k
+    axes, carriers, axis_rates = scratch[0], scratch[1], scratch[2]
     for row in range(3):
         axes[3, row] = rotations[0, row, 0]
         axes[6, row] = rotations[0, row, 2]
@@ -179,22 +233,17 @@ def tree_kinematics(q, rates, ancestors, pivot, hinges, pins):
             axes[9 + side, row] = rotations[2 + side, row, 1]
     axes[4, 0] = -yaw_rotation[0, 1]
     axes[4, 1] = -yaw_rotation[1, 1]
-    axes[5, 2] = 1.0
-    origin_body[6] = 1
-    for side in range(2):
-        origin_body[7 + side] = 2 + side
-        origin_body[9 + side] = 4 + side
+    axes[4, 2] = 0.0
+    axes[5, 0], axes[5, 1], axes[5, 2] = 0.0, 0.0, 1.0
 
-    jacobians = np.zeros((6, 6, 11))
-    velocities = np.zeros((6, 3))
-    angular_velocities = np.zeros((6, 3))
     for body in range(6):
         for k in range(3):
             jacobians[body, k, k] = 1.0
             velocities[body, k] = rates[k]
+            angular_velocities[body, k] = 0.0
         for k in range(3, 11):
             if ancestors[body, k]:
-                origin = origin_body[k]
+                origin = _ORIGIN_BODY[k]
                 linear = _cross(
                     axes[k, 0],
                     axes[k, 1],
@@ -210,15 +259,14 @@ def tree_kinematics(q, rates, ancestors, pivot, hinges, pins):
                     angular_velocities[body, row] += axes[k, row] * rates[k]
 
     # carrier angular velocity of each axis, and the axes' rates a_k' = w_c x a_k
-    carriers = np.zeros((11, 3))
     for row in range(3):
         carriers[3, row] = rates[5] * axes[5, row] + rates[4] * axes[4, row]
         carriers[4, row] = rates[5] * axes[5, row]
+        carriers[5, row] = 0.0
         carriers[6, row] = angular_velocities[0, row]
         for side in range(2):
             carriers[7 + side, row] = angular_velocities[1, row]
             carriers[9 + side, row] = angular_velocities[2 + side, row]
-    axis_rates = np.zeros((11, 3))
     for k in range(3, 11):
         turned = _cross(
             carriers[k, 0], carriers[k, 1], carriers[k, 2], axes[k, 0], axes[k, 1], axes[k, 2]
@@ -226,11 +274,12 @@ def tree_kinematics(q, rates, ancestors, pivot, hinges, pins):
         for row in range(3):
             axis_rates[k, row] = turned[row]
 
-    bias = np.zeros((6, 6))
     for body in range(6):
+        for row in range(6):
+            bias[body, row] = 0.0
         for k in range(3, 11):
             if ancestors[body, k] and rates[k] != 0.0:
-                origin = origin_body[k]
+                origin = _ORIGIN_BODY[k]
                 arm = (
                     positions[body, 0] - positions[origin, 0],
                     positions[body, 1] - positions[origin, 1],
@@ -255,7 +304,6 @@ def tree_kinematics(q, rates, ancestors, pivot, hinges, pins):
                 for row in range(3):
                     bias[body, row] += rates[k] * (first[row] + second[row])
                     bias[body, 3 + row] += rates[k] * axis_rates[k, row]
-    return positions, rotations, jacobians, velocities, angular_velocities, bias
 
 
 @compiled
@@ -397,3 +445,117 @@ def joint_reactions(
         pins[side] = forces[shoe] - masses[shoe] * cg_accelerations[shoe]
         hinges[side] = pins[side] + forces[arm] - masses[arm] * cg_accelerations[arm]
     return hinges, pins
+
+
+@compiled
+def motion_residual_into(
+    rotations,
+    jacobians,
+    angular_velocities,
+    bias,
+    ancestors,
+    centres_of_gravity,
+    masses,
+    inertias,
+    forces,
+    torques,
+    accelerations,
+    result,
+    cg_accelerations,
+):
+    r"""``result`` = :math:`M\ddot q + c - Q` (11,) [N, N m] without forming :math:`M`.
+
+    The same sum over the bodies as :func:`mass_matrix_and_bias` and
+    :func:`generalised_forces`, taken in the other order: each body's accelerations first,
+
+    .. math:: \dot{\mathbf v}_p = J_p \ddot q + \mathbf a^{bias}_p,\quad
+              \boldsymbol\alpha = J_\omega \ddot q + \dot{\boldsymbol\omega}^{bias},\quad
+              \mathbf a_c = \dot{\mathbf v}_p + \boldsymbol\alpha\times\mathbf r
+                            + \boldsymbol\omega\times(\boldsymbol\omega\times\mathbf r),
+
+    then its inertial wrench less its loads about the reference point,
+    :math:`\mathbf e_F = m\mathbf a_c - \mathbf F`,
+    :math:`\mathbf e_T = I\boldsymbol\alpha + \boldsymbol\omega\times I\boldsymbol\omega
+    + \mathbf r\times m\mathbf a_c - \mathbf T`, projected on the body's Jacobian columns:
+    :math:`r_k \mathrel{+}= J_{p,k}\cdot\mathbf e_F + J_{\omega,k}\cdot\mathbf e_T`
+    (:math:`J_{c,k} = J_{p,k} + J_{\omega,k}\times\mathbf r` moves the lever into the
+    torque). :math:`O(n)` per body instead of the :math:`O(n^2)` of :math:`M`; equal to
+    ``M @ x + c - Q`` to rounding (tested). Also writes each CG's acceleration
+    :math:`\mathbf a_c` (6, 3) [m/s2] into ``cg_accelerations``, for the joint reactions.
+    """
+    size = accelerations.shape[0]
+    for k in range(size):
+        result[k] = 0.0
+    for body in range(6):
+        rotation, jacobian = rotations[body], jacobians[body]
+        omega, local = angular_velocities[body], centres_of_gravity[body]
+        lever = rotate(rotation, local[0], local[1], local[2])
+        linear0, linear1, linear2 = bias[body, 0], bias[body, 1], bias[body, 2]
+        alpha0, alpha1, alpha2 = bias[body, 3], bias[body, 4], bias[body, 5]
+        for k in range(size):
+            if ancestors[body, k]:
+                xk = accelerations[k]
+                linear0 += jacobian[0, k] * xk
+                linear1 += jacobian[1, k] * xk
+                linear2 += jacobian[2, k] * xk
+                alpha0 += jacobian[3, k] * xk
+                alpha1 += jacobian[4, k] * xk
+                alpha2 += jacobian[5, k] * xk
+        tangential = _cross(alpha0, alpha1, alpha2, lever[0], lever[1], lever[2])
+        spin = _cross(omega[0], omega[1], omega[2], lever[0], lever[1], lever[2])
+        centripetal = _cross(omega[0], omega[1], omega[2], spin[0], spin[1], spin[2])
+        mass = masses[body]
+        cg0 = linear0 + tangential[0] + centripetal[0]
+        cg1 = linear1 + tangential[1] + centripetal[1]
+        cg2 = linear2 + tangential[2] + centripetal[2]
+        cg_accelerations[body, 0], cg_accelerations[body, 1] = cg0, cg1
+        cg_accelerations[body, 2] = cg2
+        inertial0, inertial1, inertial2 = mass * cg0, mass * cg1, mass * cg2
+        # world inertia applied as R (I_local (R^T w)): no 3 x 3 product formed
+        inertia = inertias[body]
+        local_alpha = _rotate_back(rotation, alpha0, alpha1, alpha2)
+        local_omega = _rotate_back(rotation, omega[0], omega[1], omega[2])
+        turned_alpha = rotate(inertia, local_alpha[0], local_alpha[1], local_alpha[2])
+        turned_omega = rotate(inertia, local_omega[0], local_omega[1], local_omega[2])
+        angular = rotate(rotation, turned_alpha[0], turned_alpha[1], turned_alpha[2])
+        momentum = rotate(rotation, turned_omega[0], turned_omega[1], turned_omega[2])
+        gyroscopic = _cross(omega[0], omega[1], omega[2], momentum[0], momentum[1], momentum[2])
+        moment = _cross(lever[0], lever[1], lever[2], inertial0, inertial1, inertial2)
+        force0 = inertial0 - forces[body, 0]
+        force1 = inertial1 - forces[body, 1]
+        force2 = inertial2 - forces[body, 2]
+        torque0 = angular[0] + gyroscopic[0] + moment[0] - torques[body, 0]
+        torque1 = angular[1] + gyroscopic[1] + moment[1] - torques[body, 1]
+        torque2 = angular[2] + gyroscopic[2] + moment[2] - torques[body, 2]
+        for k in range(size):
+            if ancestors[body, k]:
+                result[k] += (
+                    jacobian[0, k] * force0
+                    + jacobian[1, k] * force1
+                    + jacobian[2, k] * force2
+                    + jacobian[3, k] * torque0
+                    + jacobian[4, k] * torque1
+                    + jacobian[5, k] * torque2
+                )
+
+
+@compiled
+def _rotate_back(rotation, v0, v1, v2):
+    """rotation^T @ (v0, v1, v2) as a tuple."""
+    return (
+        rotation[0, 0] * v0 + rotation[1, 0] * v1 + rotation[2, 0] * v2,
+        rotation[0, 1] * v0 + rotation[1, 1] * v1 + rotation[2, 1] * v2,
+        rotation[0, 2] * v0 + rotation[1, 2] * v1 + rotation[2, 2] * v2,
+    )
+
+
+@compiled
+def reactions_from_cg_accelerations(masses, forces, cg_accelerations, hinges, pins):
+    """:func:`joint_reactions` from the CG accelerations :func:`motion_residual_into`
+    wrote: ``hinges`` and ``pins`` (2, 3) [N], written in place."""
+    for side in range(2):
+        arm, shoe = 2 + side, 4 + side
+        for axis in range(3):
+            pin = forces[shoe, axis] - masses[shoe] * cg_accelerations[shoe, axis]
+            pins[side, axis] = pin
+            hinges[side, axis] = pin + forces[arm, axis] - masses[arm] * cg_accelerations[arm, axis]

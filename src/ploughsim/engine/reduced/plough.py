@@ -29,6 +29,7 @@ from ploughsim.engine.reduced.co_simulated_steps import (
     co_simulated_steps as compiled_co_simulated_steps,
 )
 from ploughsim.engine.reduced.compiled_step import advance as compiled_advance
+from ploughsim.engine.reduced.compiled_step import iteration_storage
 from ploughsim.engine.reduced.equations import (
     ANCESTORS,
     generalised_forces,
@@ -157,8 +158,8 @@ class ReducedPlough(EngineInputs):
             )
             k = self.coefficients
             self._coefficients = np.array([k.alpha_m, k.alpha_f, k.gamma, k.beta])
-            self._matrix = np.zeros((COORDINATE_COUNT, COORDINATE_COUNT))
-            self._matrix_step = np.zeros(1)
+            # the kept iteration matrix's LU factors, its step and its row interchanges
+            self._matrix, self._matrix_step = iteration_storage(COORDINATE_COUNT)
             self.work = np.zeros(5, dtype=np.int64)
 
     # ---- equations -------------------------------------------------------------

@@ -152,42 +152,69 @@ def apply_cylinders(
     forces to ``force`` and ``torque`` (6, 3); returns their rates (4,) [m/s], depth port,
     starboard, then steering port, starboard
     (:func:`ploughsim.laws.mechanism.two_pin_cylinder`)."""
-    depth_frame_pins, depth_arm_pins = model_arrays[5], model_arrays[6]
-    steering_body_pins, steering_frame_pins = model_arrays[7], model_arrays[8]
     rates = np.empty(4)
-    for side in range(2):
-        rates[side] = two_pin_cylinder(
-            positions,
-            rotations,
-            velocities,
-            angular_velocities,
-            1,
-            depth_frame_pins[side],
-            2 + side,
-            depth_arm_pins[side],
-            laws[DEPTH_STIFFNESS],
-            laws[DEPTH_DAMPING],
-            commands[side],
-            force,
-            torque,
-        )[2]
-    for side in range(2):
-        rates[2 + side] = two_pin_cylinder(
-            positions,
-            rotations,
-            velocities,
-            angular_velocities,
-            0,
-            steering_body_pins[side],
-            1,
-            steering_frame_pins[side],
-            laws[STEERING_STIFFNESS],
-            laws[STEERING_DAMPING],
-            commands[2 + side],
-            force,
-            torque,
-        )[2]
+    rates[0], rates[1], rates[2], rates[3] = _apply_cylinders(
+        positions, rotations, velocities, angular_velocities, model_arrays, laws, commands,
+        force, torque,
+    )  # fmt: skip
     return rates
+
+
+@compiled
+def _apply_cylinders(
+    positions, rotations, velocities, angular_velocities, model_arrays, laws, commands, force,
+    torque,
+):  # fmt: skip
+    # apply_cylinders with the rates as a tuple (no allocation in the load kernel)
+    motion = (positions, rotations, velocities, angular_velocities)
+    return (
+        _depth_cylinder(motion, model_arrays, laws, commands, 0, force, torque),
+        _depth_cylinder(motion, model_arrays, laws, commands, 1, force, torque),
+        _steering_cylinder(motion, model_arrays, laws, commands, 0, force, torque),
+        _steering_cylinder(motion, model_arrays, laws, commands, 1, force, torque),
+    )
+
+
+@compiled
+def _depth_cylinder(motion, model_arrays, laws, commands, side, force, torque):
+    # frame (1) to arm (2 + side); returns the rate [m/s]
+    positions, rotations, velocities, angular_velocities = motion
+    return two_pin_cylinder(
+        positions,
+        rotations,
+        velocities,
+        angular_velocities,
+        1,
+        model_arrays[5][side],
+        2 + side,
+        model_arrays[6][side],
+        laws[DEPTH_STIFFNESS],
+        laws[DEPTH_DAMPING],
+        commands[side],
+        force,
+        torque,
+    )[2]
+
+
+@compiled
+def _steering_cylinder(motion, model_arrays, laws, commands, side, force, torque):
+    # body (0) to frame (1); returns the rate [m/s]
+    positions, rotations, velocities, angular_velocities = motion
+    return two_pin_cylinder(
+        positions,
+        rotations,
+        velocities,
+        angular_velocities,
+        0,
+        model_arrays[7][side],
+        1,
+        model_arrays[8][side],
+        laws[STEERING_STIFFNESS],
+        laws[STEERING_DAMPING],
+        commands[2 + side],
+        force,
+        torque,
+    )[2]
 
 
 @compiled
@@ -195,14 +222,27 @@ def bridle_motion(tip, rotation, velocity, angular_velocity, tow_point):
     """World position and velocity (3,) of the bridle, the body's ``tow_point`` [m, m/s]:
     :math:`\\mathbf p = \\mathbf p_0 + R\\,\\mathbf r`,
     :math:`\\mathbf v = \\mathbf v_0 + \\boldsymbol\\omega \\times R\\,\\mathbf r`."""
-    bridle_arm = np.array(rotate(rotation, tow_point[0], tow_point[1], tow_point[2]))
-    bridle = tip + bridle_arm
-    omega = angular_velocity
+    px, py, pz, vx, vy, vz = _bridle_motion(tip, rotation, velocity, angular_velocity, tow_point)
+    bridle = np.empty(3)
     bridle_velocity = np.empty(3)
-    bridle_velocity[0] = velocity[0] + omega[1] * bridle_arm[2] - omega[2] * bridle_arm[1]
-    bridle_velocity[1] = velocity[1] + omega[2] * bridle_arm[0] - omega[0] * bridle_arm[2]
-    bridle_velocity[2] = velocity[2] + omega[0] * bridle_arm[1] - omega[1] * bridle_arm[0]
+    bridle[0], bridle[1], bridle[2] = px, py, pz
+    bridle_velocity[0], bridle_velocity[1], bridle_velocity[2] = vx, vy, vz
     return bridle, bridle_velocity
+
+
+@compiled
+def _bridle_motion(tip, rotation, velocity, angular_velocity, tow_point):
+    # bridle_motion as six floats: no arrays allocated in the load kernel
+    arm = rotate(rotation, tow_point[0], tow_point[1], tow_point[2])
+    omega = angular_velocity
+    return (
+        tip[0] + arm[0],
+        tip[1] + arm[1],
+        tip[2] + arm[2],
+        velocity[0] + omega[1] * arm[2] - omega[2] * arm[1],
+        velocity[1] + omega[2] * arm[0] - omega[0] * arm[2],
+        velocity[2] + omega[0] * arm[1] - omega[1] * arm[0],
+    )
 
 
 @compiled
@@ -214,22 +254,37 @@ def towline_at_bridle(
     (:func:`ploughsim.laws.towline.elastic_tension_law`); ``line`` holds stiffness,
     unstretched length, damping and payout rate at ``LINE_*``. One function for the
     loads and the energy audit, so both see the same tension."""
-    bridle, bridle_velocity = bridle_motion(tip, rotation, velocity, angular_velocity, tow_point)
-    chord = vessel_position - bridle
-    closing = vessel_velocity - bridle_velocity
+    bridle_tuple, chord_tuple, tension, distance, stretch_rate = _towline(
+        tip, rotation, velocity, angular_velocity, tow_point, vessel_position, vessel_velocity, line
+    )
+    bridle = np.empty(3)
+    chord = np.empty(3)
+    for axis in range(3):
+        bridle[axis] = bridle_tuple[axis]
+        chord[axis] = chord_tuple[axis]
+    return bridle, chord, tension, distance, stretch_rate
+
+
+@compiled
+def _towline(
+    tip, rotation, velocity, angular_velocity, tow_point, vessel_position, vessel_velocity, line
+):
+    # towline_at_bridle with the bridle and chord as tuples (no allocation)
+    px, py, pz, vx, vy, vz = _bridle_motion(tip, rotation, velocity, angular_velocity, tow_point)
+    chord = (vessel_position[0] - px, vessel_position[1] - py, vessel_position[2] - pz)
     tension, distance, stretch_rate = elastic_tension_law(
         chord[0],
         chord[1],
         chord[2],
-        closing[0],
-        closing[1],
-        closing[2],
+        vessel_velocity[0] - vx,
+        vessel_velocity[1] - vy,
+        vessel_velocity[2] - vz,
         line[LINE_STIFFNESS],
         line[LINE_LENGTH],
         line[LINE_DAMPING],
         line[LINE_PAYOUT],
     )
-    return bridle, chord, tension, distance, stretch_rate
+    return (px, py, pz), chord, tension, distance, stretch_rate
 
 
 @compiled
@@ -278,6 +333,56 @@ def plough_loads(
     vessel_position, vessel_velocity
         The vessel tow point [m, m/s].
     """
+    force = np.empty((6, 3))
+    torque = np.empty((6, 3))
+    elements = np.empty((4, SHARE_OUTPUTS))
+    heights = np.empty(model_arrays[3].shape[0])
+    plough_loads_into(
+        positions,
+        rotations,
+        velocities,
+        angular_velocities,
+        model_arrays,
+        laws,
+        terrain,
+        trench,
+        trench_count,
+        trench_slope,
+        commands,
+        line,
+        vessel_position,
+        vessel_velocity,
+        force,
+        torque,
+        elements,
+        heights,
+    )
+    return force, torque, elements
+
+
+@compiled
+def plough_loads_into(
+    positions,
+    rotations,
+    velocities,
+    angular_velocities,
+    model_arrays,
+    laws,
+    terrain,
+    trench,
+    trench_count,
+    trench_slope,
+    commands,
+    line,
+    vessel_position,
+    vessel_velocity,
+    force,
+    torque,
+    elements,
+    heights,
+):
+    """:func:`plough_loads` written into ``force``, ``torque`` (6, 3) and ``elements``
+    (4, 14), with ``heights`` (heel points,) as scratch: nothing allocated."""
     (
         centres_of_gravity,
         weights,
@@ -289,9 +394,9 @@ def plough_loads(
         _,
         _,
     ) = model_arrays
-    force = np.zeros((6, 3))
-    torque = np.zeros((6, 3))
-    elements = np.zeros((4, SHARE_OUTPUTS))
+    force[:] = 0.0
+    torque[:] = 0.0
+    elements[:] = 0.0
     apply_weights(positions, rotations, centres_of_gravity, weights, force, torque)
     for side in range(2):
         arm, shoe = 2 + side, 4 + side
@@ -321,11 +426,10 @@ def plough_loads(
                 sine += rotations[arm, row, 0] * rotations[shoe, row, 2]
                 cosine += rotations[arm, row, 0] * rotations[shoe, row, 0]
             pitch = math.atan2(sine, cosine)
-            pin_axis = rotations[arm][:, 1]
             rate = 0.0
             for axis in range(3):
                 rate += (angular_velocities[shoe, axis] - angular_velocities[arm, axis]) * (
-                    pin_axis[axis]
+                    rotations[arm, axis, 1]
                 )
             stop_torque = pitch_stop_law(
                 pitch,
@@ -336,12 +440,11 @@ def plough_loads(
                 laws[STOP_DAMPING],
             )[0]
             for axis in range(3):
-                torque[shoe, axis] += stop_torque * pin_axis[axis]
-                torque[arm, axis] -= stop_torque * pin_axis[axis]
+                torque[shoe, axis] += stop_torque * rotations[arm, axis, 1]
+                torque[arm, axis] -= stop_torque * rotations[arm, axis, 1]
 
     # heel on the trench floor, share in the soil (the body's reference point is the tip)
     tip, rotation = positions[0], rotations[0]
-    heights = np.empty(heel_points.shape[0])
     for index in range(heel_points.shape[0]):
         world = rotate(
             rotation, heel_points[index, 0], heel_points[index, 1], heel_points[index, 2]
@@ -380,7 +483,7 @@ def plough_loads(
     heading_x, heading_y = rotation[0, 0], rotation[1, 0]
     heading = math.sqrt(heading_x * heading_x + heading_y * heading_y)
     forward_speed = (velocities[0, 0] * heading_x + velocities[0, 1] * heading_y) / heading
-    p = laws[SOIL_PARAMETERS : SOIL_PARAMETERS + 8]
+    p = laws[SOIL_PARAMETERS:]
     if laws[SOIL_KIND] == SAND:
         static, rate_term, vertical, lateral = sand_share_law(
             depth, forward_speed, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
@@ -412,7 +515,7 @@ def plough_loads(
     for index in range(10):
         elements[SHARE_ROW, 4 + index] = share[index]
 
-    apply_cylinders(
+    _apply_cylinders(
         positions,
         rotations,
         velocities,
@@ -424,7 +527,7 @@ def plough_loads(
         torque,
     )
 
-    bridle, chord, tension, distance, _ = towline_at_bridle(
+    bridle, chord, tension, distance, _ = _towline(
         tip, rotation, velocities[0], angular_velocities[0], tow_point,
         vessel_position, vessel_velocity, line,
     )  # fmt: skip
@@ -441,4 +544,3 @@ def plough_loads(
             tension * chord[1] / distance,
             tension * chord[2] / distance,
         )
-    return force, torque, elements
