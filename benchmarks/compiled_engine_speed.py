@@ -38,12 +38,13 @@ import ploughsim
 import ploughsim.cosimulation.compiled_loop as compiled_loop
 from ploughsim.engine.reduced import ReducedPlough
 from ploughsim.engine.reduced.compiled_step import (
+    evaluation_workspace,
     iteration_storage,
-    residual,
+    residual_into,
     run_steps,
-    step_loads,
+    step_loads_into,
 )
-from ploughsim.engine.reduced.equations import tree_kinematics
+from ploughsim.engine.reduced.equations import tree_kinematics_into
 from ploughsim.engine.reduced.plough import ReducedPlough as _Engine
 
 SANDWAVES = [{"wavelength": 40.0, "height": 1.0, "asymmetry": 0.6, "start": 6.0, "taper": 10.0}]
@@ -96,18 +97,26 @@ class Timings:
 
 @numba.njit(cache=False)
 def _repeat_residual(system, inputs, state, time_now, count):
+    # in one workspace, as the engine's Newton evaluates it
+    evaluation = evaluation_workspace(system[8][3].shape[0])
     total = 0.0
     for _ in range(count):
-        total += residual(system, inputs, state[0], state[1], state[2], time_now)[0][0]
+        residual_into(system, inputs, state[0], state[1], state[2], time_now, evaluation)
+        total += evaluation[7][0]
     return total
 
 
 @numba.njit(cache=False)
 def _repeat_loads(system, inputs, state, time_now, count):
-    kinematics = tree_kinematics(state[0], state[1], *system[:4])
+    evaluation = evaluation_workspace(system[8][3].shape[0])
+    kinematics, force, torque, elements, heights, vessel = evaluation[:6]
+    tree_kinematics_into(state[0], state[1], *system[:4], kinematics)
     total = 0.0
     for _ in range(count):
-        total += step_loads(system, inputs, kinematics, time_now)[0][0, 0]
+        step_loads_into(
+            system, inputs, kinematics, time_now, force, torque, elements, heights, vessel
+        )
+        total += force[0, 0]
     return total
 
 

@@ -19,9 +19,14 @@ from test_statics import assert_settled_matches_hand_statics, closed_form, point
 import ploughsim
 from ploughsim.build import build_plough_model
 from ploughsim.cosimulation.energy_audit import mechanical_energies
+from ploughsim.engine.reduced.dense_lu import lu_factor, lu_solve
 from ploughsim.engine.reduced.equations import (
     ANCESTORS,
+    generalised_forces,
+    joint_reactions,
     mass_matrix_and_bias,
+    motion_residual_into,
+    reactions_from_cg_accelerations,
     tree_kinematics,
 )
 from ploughsim.engine.reduced.plough_loads import (
@@ -151,6 +156,75 @@ def test_mass_matrix_gives_the_kinetic_energy_and_lagranges_velocity_forces(flat
         expected = rate_of_matrix @ rates - gradient
         scale = np.abs(expected).max()
         assert np.abs(velocity_forces - expected).max() <= 1e-8 * scale
+
+
+def test_the_residual_without_the_mass_matrix_is_m_x_plus_c_minus_q(flat_sand):
+    """The compiled step's residual (body wrenches projected on the Jacobians, no M formed)
+    against ``M x + c - Q`` from the mass matrix, and its joint reactions against
+    :func:`joint_reactions`.
+
+    Measured on random states, accelerations and loads: 3e-16 of the largest term of
+    ``M x``, ``c`` or ``Q`` (rounding: the two sum in other orders), reactions 2e-16 of
+    the largest force; tolerances 1e-13 catch a missing lever, gyroscopic or CG term
+    (order 1) and a reordering that loses precision.
+    """
+    model = build_plough_model(flat_sand)
+    geometry, constants = model.geometry, body_constants(model.geometry)
+    inertia = (constants.centres_of_gravity, constants.masses, constants.inertias)
+    rng = np.random.default_rng(3)
+    for seed in range(3):
+        q, rates = _random_state(seed)
+        kinematics = tree_kinematics(q, rates, *_tree(geometry))
+        _, rotations, jacobians, _, angular_velocities, bias = kinematics
+        x = rng.normal(size=11) * 2.0
+        forces, torques = rng.normal(size=(6, 3)) * 1e5, rng.normal(size=(6, 3)) * 1e5
+        matrix, velocity_forces = mass_matrix_and_bias(
+            rotations, jacobians, angular_velocities, bias, *inertia
+        )
+        loads = generalised_forces(jacobians, forces, torques)
+        expected = matrix @ x + velocity_forces - loads
+        result, accelerations = np.empty(11), np.empty((6, 3))
+        motion_residual_into(
+            rotations, jacobians, angular_velocities, bias, ANCESTORS, *inertia,
+            forces, torques, x, result, accelerations,
+        )  # fmt: skip
+        scale = max(np.abs(matrix @ x).max(), np.abs(velocity_forces).max(), np.abs(loads).max())
+        assert np.abs(result - expected).max() <= 1e-13 * scale
+        hinges, pins = np.empty((2, 3)), np.empty((2, 3))
+        reactions_from_cg_accelerations(constants.masses, forces, accelerations, hinges, pins)
+        expected_hinges, expected_pins = joint_reactions(
+            rotations, jacobians, angular_velocities, bias, constants.centres_of_gravity,
+            constants.masses, forces, x,
+        )  # fmt: skip
+        force_scale = np.abs(forces).max()
+        assert np.abs(hinges - expected_hinges).max() <= 1e-13 * force_scale
+        assert np.abs(pins - expected_pins).max() <= 1e-13 * force_scale
+
+
+def test_the_kept_lu_factors_solve_as_lapack_does():
+    """The LU factors Newton keeps (partial pivoting) against ``np.linalg.solve``, on
+    matrices that need row interchanges (zero and tiny diagonals) and on a badly scaled
+    one like the iteration matrix (rows of 1e4 kg and of 1e8 N/m times h^2).
+
+    Measured: 4e-16 relative to the solution (cond 1e1-1e5); tolerance 1e-11 catches a
+    wrong interchange or substitution (errors of order 1). A singular matrix is reported.
+    """
+    rng = np.random.default_rng(7)
+    matrices = [rng.normal(size=(11, 11)) for _ in range(3)]
+    shifted = rng.normal(size=(11, 11))
+    shifted[np.diag_indices(11)] = 0.0  # every stage needs an interchange
+    tiny = np.eye(11)[::-1] + 1e-12 * rng.normal(size=(11, 11))
+    scaled = np.diag(10.0 ** rng.uniform(2, 6, size=11)) @ (np.eye(11) + 0.1 * shifted)
+    for matrix in [*matrices, shifted, tiny, scaled]:
+        right = rng.normal(size=11)
+        factors, pivots, solution = matrix.copy(), np.empty(11), np.empty(11)
+        assert lu_factor(factors, pivots)
+        lu_solve(factors, pivots, right, solution)
+        expected = np.linalg.solve(matrix, right)
+        assert np.abs(solution - expected).max() <= 1e-11 * np.abs(expected).max()
+    singular = rng.normal(size=(11, 11))
+    singular[:, 4] = 0.0
+    assert not lu_factor(singular, np.empty(11))
 
 
 @pytest.mark.parametrize("deck", ["examples/flat_sand.toml", "examples/sandwaves.toml"])

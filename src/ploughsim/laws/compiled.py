@@ -37,3 +37,8 @@ if not os.environ.get("NUMBA_CACHE_DIR"):
 
 #: Compile a plain-float function to machine code, cached on disk across runs.
 compiled = numba.njit(cache=True, fastmath=False, nogil=True)
+#: The same, and inlined into its compiled callers (numba IR inlining). For the small
+#: laws taking arrays that the engine calls many times a step: a compiled call owns its
+#: array arguments, two atomic reference counts each, and in the engine's load kernel
+#: those counts cost as much as the laws' arithmetic. Same arithmetic, same results.
+compiled_inline = numba.njit(cache=True, fastmath=False, nogil=True, inline="always")

@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from ploughsim.laws.compiled import compiled
+from ploughsim.laws.compiled import compiled, compiled_inline
 from ploughsim.laws.terrain import terrain_point
 
 #: Regularisation speed of the friction law [m/s].
@@ -144,13 +144,51 @@ def body_points_contact(
         clear), summed friction magnitude and lateral (across the shoe, port positive)
         force [N], friction power, damping power [W] and stored energy [J].
     """
+    return stacked_points_contact(
+        points_local,
+        np.ascontiguousarray(position).reshape((1, 3)),
+        np.ascontiguousarray(rotation).reshape((1, 3, 3)),
+        np.ascontiguousarray(velocity).reshape((1, 3)),
+        np.ascontiguousarray(angular_velocity).reshape((1, 3)),
+        0,
+        terrain,
+        surface_heights,
+        normals,
+        stiffness,
+        damping,
+        friction_along,
+        friction_across,
+    )
+
+
+@compiled_inline
+def stacked_points_contact(
+    points_local,
+    positions,
+    rotations,
+    velocities,
+    angular_velocities,
+    body,
+    terrain,
+    surface_heights,
+    normals,
+    stiffness,
+    damping,
+    friction_along,
+    friction_across,
+):
+    """:func:`body_points_contact` of body ``body`` of stacked bodies' positions (b, 3),
+    rotations (b, 3, 3), velocities and angular velocities (b, 3): indexed in place, as
+    the engine's load kernel holds them (a row view costs two atomic reference counts)."""
+    rotation = rotations
     # the shoe's long axis: the body heading, horizontal
-    forward_x, forward_y = rotation[0, 0], rotation[1, 0]
+    forward_x, forward_y = rotation[body, 0, 0], rotation[body, 1, 0]
     length = math.sqrt(forward_x * forward_x + forward_y * forward_y)
     forward_x, forward_y = forward_x / length, forward_y / length
-    px, py, pz = position[0], position[1], position[2]
-    vx, vy, vz = velocity[0], velocity[1], velocity[2]
-    wx, wy, wz = angular_velocity[0], angular_velocity[1], angular_velocity[2]
+    px, py, pz = positions[body, 0], positions[body, 1], positions[body, 2]
+    vx, vy, vz = velocities[body, 0], velocities[body, 1], velocities[body, 2]
+    wx, wy = angular_velocities[body, 0], angular_velocities[body, 1]
+    wz = angular_velocities[body, 2]
     fx = fy = fz = tx = ty = tz = 0.0
     normal_total = friction_total = lateral_total = 0.0
     deepest = -np.inf
@@ -159,9 +197,9 @@ def body_points_contact(
     use_floor = surface_heights.shape[0] > 0
     for index in range(points_local.shape[0]):
         lx, ly, lz = points_local[index, 0], points_local[index, 1], points_local[index, 2]
-        arm_x = rotation[0, 0] * lx + rotation[0, 1] * ly + rotation[0, 2] * lz
-        arm_y = rotation[1, 0] * lx + rotation[1, 1] * ly + rotation[1, 2] * lz
-        arm_z = rotation[2, 0] * lx + rotation[2, 1] * ly + rotation[2, 2] * lz
+        arm_x = rotation[body, 0, 0] * lx + rotation[body, 0, 1] * ly + rotation[body, 0, 2] * lz
+        arm_y = rotation[body, 1, 0] * lx + rotation[body, 1, 1] * ly + rotation[body, 1, 2] * lz
+        arm_z = rotation[body, 2, 0] * lx + rotation[body, 2, 1] * ly + rotation[body, 2, 2] * lz
         x, y, z = px + arm_x, py + arm_y, pz + arm_z
         point_vx = vx + wy * arm_z - wz * arm_y
         point_vy = vy + wz * arm_x - wx * arm_z

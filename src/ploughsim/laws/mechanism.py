@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 
-from ploughsim.laws.compiled import compiled
+from ploughsim.laws.compiled import compiled, compiled_inline
 
 
 @compiled
@@ -27,7 +27,7 @@ def servo_cylinder_law(length, rate, commanded_length, stiffness, damping):
     return -stiffness * (length - commanded_length) - damping * rate
 
 
-@compiled
+@compiled_inline
 def apply_point_force(force, torque, positions, body, x, y, z, fx, fy, fz):
     """Add the world force (fx, fy, fz) [N] acting at world point (x, y, z) [m] to ``body``."""
     force[body, 0] += fx
@@ -39,22 +39,23 @@ def apply_point_force(force, torque, positions, body, x, y, z, fx, fy, fz):
     torque[body, 2] += rx * fy - ry * fx
 
 
-@compiled
+@compiled_inline
 def apply_weights(positions, rotations, centres_of_gravity, weights, force, torque):
     """Add every body's submerged weight [N], acting down at its centre of gravity."""
+    # indexed in place, not through row views: a view costs two atomic reference counts
+    r, local = rotations, centres_of_gravity
     for body in range(positions.shape[0]):
-        local = centres_of_gravity[body]
-        rotation = rotations[body]
-        x = positions[body, 0] + rotation[0, 0] * local[0] + rotation[0, 1] * local[1]
-        x += rotation[0, 2] * local[2]
-        y = positions[body, 1] + rotation[1, 0] * local[0] + rotation[1, 1] * local[1]
-        y += rotation[1, 2] * local[2]
-        z = positions[body, 2] + rotation[2, 0] * local[0] + rotation[2, 1] * local[1]
-        z += rotation[2, 2] * local[2]
+        l0, l1, l2 = local[body, 0], local[body, 1], local[body, 2]
+        x = positions[body, 0] + r[body, 0, 0] * l0 + r[body, 0, 1] * l1
+        x += r[body, 0, 2] * l2
+        y = positions[body, 1] + r[body, 1, 0] * l0 + r[body, 1, 1] * l1
+        y += r[body, 1, 2] * l2
+        z = positions[body, 2] + r[body, 2, 0] * l0 + r[body, 2, 1] * l1
+        z += r[body, 2, 2] * l2
         apply_point_force(force, torque, positions, body, x, y, z, 0.0, 0.0, -weights[body])
 
 
-@compiled
+@compiled_inline
 def two_pin_cylinder(
     positions,
     rotations,
@@ -75,34 +76,34 @@ def two_pin_cylinder(
     Applies the thrust along the chord (pushing the pins apart when positive) and returns
     ``(thrust, length, rate)`` [N, m, m/s].
     """
-    ra, rb = rotations[body_a], rotations[body_b]
+    # indexed in place, not through row views: a view costs two atomic reference counts
+    r, a, b = rotations, body_a, body_b
     arm_a = (
-        ra[0, 0] * local_a[0] + ra[0, 1] * local_a[1] + ra[0, 2] * local_a[2],
-        ra[1, 0] * local_a[0] + ra[1, 1] * local_a[1] + ra[1, 2] * local_a[2],
-        ra[2, 0] * local_a[0] + ra[2, 1] * local_a[1] + ra[2, 2] * local_a[2],
+        r[a, 0, 0] * local_a[0] + r[a, 0, 1] * local_a[1] + r[a, 0, 2] * local_a[2],
+        r[a, 1, 0] * local_a[0] + r[a, 1, 1] * local_a[1] + r[a, 1, 2] * local_a[2],
+        r[a, 2, 0] * local_a[0] + r[a, 2, 1] * local_a[1] + r[a, 2, 2] * local_a[2],
     )
     arm_b = (
-        rb[0, 0] * local_b[0] + rb[0, 1] * local_b[1] + rb[0, 2] * local_b[2],
-        rb[1, 0] * local_b[0] + rb[1, 1] * local_b[1] + rb[1, 2] * local_b[2],
-        rb[2, 0] * local_b[0] + rb[2, 1] * local_b[1] + rb[2, 2] * local_b[2],
+        r[b, 0, 0] * local_b[0] + r[b, 0, 1] * local_b[1] + r[b, 0, 2] * local_b[2],
+        r[b, 1, 0] * local_b[0] + r[b, 1, 1] * local_b[1] + r[b, 1, 2] * local_b[2],
+        r[b, 2, 0] * local_b[0] + r[b, 2, 1] * local_b[1] + r[b, 2, 2] * local_b[2],
     )
-    ax = positions[body_a, 0] + arm_a[0]
-    ay = positions[body_a, 1] + arm_a[1]
-    az = positions[body_a, 2] + arm_a[2]
-    bx = positions[body_b, 0] + arm_b[0]
-    by = positions[body_b, 1] + arm_b[1]
-    bz = positions[body_b, 2] + arm_b[2]
+    ax = positions[a, 0] + arm_a[0]
+    ay = positions[a, 1] + arm_a[1]
+    az = positions[a, 2] + arm_a[2]
+    bx = positions[b, 0] + arm_b[0]
+    by = positions[b, 1] + arm_b[1]
+    bz = positions[b, 2] + arm_b[2]
     cx, cy, cz = bx - ax, by - ay, bz - az
     length = math.sqrt(cx * cx + cy * cy + cz * cz)
     ux, uy, uz = cx / length, cy / length, cz / length
-    wa, wb = angular_velocities[body_a], angular_velocities[body_b]
-    va, vb = velocities[body_a], velocities[body_b]
-    relative_x = vb[0] + wb[1] * arm_b[2] - wb[2] * arm_b[1]
-    relative_x -= va[0] + wa[1] * arm_a[2] - wa[2] * arm_a[1]
-    relative_y = vb[1] + wb[2] * arm_b[0] - wb[0] * arm_b[2]
-    relative_y -= va[1] + wa[2] * arm_a[0] - wa[0] * arm_a[2]
-    relative_z = vb[2] + wb[0] * arm_b[1] - wb[1] * arm_b[0]
-    relative_z -= va[2] + wa[0] * arm_a[1] - wa[1] * arm_a[0]
+    w, v = angular_velocities, velocities
+    relative_x = v[b, 0] + w[b, 1] * arm_b[2] - w[b, 2] * arm_b[1]
+    relative_x -= v[a, 0] + w[a, 1] * arm_a[2] - w[a, 2] * arm_a[1]
+    relative_y = v[b, 1] + w[b, 2] * arm_b[0] - w[b, 0] * arm_b[2]
+    relative_y -= v[a, 1] + w[a, 2] * arm_a[0] - w[a, 0] * arm_a[2]
+    relative_z = v[b, 2] + w[b, 0] * arm_b[1] - w[b, 1] * arm_b[0]
+    relative_z -= v[a, 2] + w[a, 0] * arm_a[1] - w[a, 1] * arm_a[0]
     rate = ux * relative_x + uy * relative_y + uz * relative_z
     thrust = servo_cylinder_law(length, rate, commanded_length, stiffness, damping)
     apply_point_force(

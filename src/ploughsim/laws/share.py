@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import math
 
-from ploughsim.laws.compiled import compiled
+from ploughsim.laws.compiled import compiled_inline
 
 #: Regularisation speed of the share's forward and sideways resistance [m/s].
 SHARE_REGULARISATION_SPEED = 0.005
 
 
-@compiled
+@compiled_inline
 def share_force_law(
     rotation,
     velocity,

@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from ploughsim.laws.compiled import compiled
+from ploughsim.laws.compiled import compiled, compiled_inline
 
 PLANE = 0.0
 SANDWAVE = 1.0
@@ -72,12 +72,22 @@ def feature_row(kind: float, direction: tuple[float, float], position, height, w
     return row
 
 
+# The components read their table row in place, ``table[index, column]``: a row view
+# would cost two atomic reference counts per point in the engine's load kernel. The
+# ``*_along``/``component_point`` functions of one row are the same on a (1, width) view.
+
+
 @compiled
 def feature_along(row, s):
     """Height and slope ``(h, dh/ds)`` of a step or a bump at distance ``s`` [m]."""
-    position, height, width = row[3], row[4], row[5]
+    return _feature(row.reshape((1, row.shape[0])), 0, s)
+
+
+@compiled_inline
+def _feature(table, index, s):
+    position, height, width = table[index, 3], table[index, 4], table[index, 5]
     offset = (s - position) / width
-    if row[0] == STEP:
+    if table[index, 0] == STEP:
         if offset <= -0.5:
             return 0.0, 0.0
         if offset >= 0.5:
@@ -93,18 +103,23 @@ def feature_along(row, s):
 @compiled
 def sandwave_window(row, s):
     """Half-cosine fade ``(w, dw/ds)`` of a bounded train at distance ``s`` [m]."""
-    taper = row[16]
+    return _window(row.reshape((1, row.shape[0])), 0, s)
+
+
+@compiled_inline
+def _window(table, index, s):
+    taper = table[index, 16]
     weight, weight_slope = 1.0, 0.0
-    if row[12] > 0.0:
-        into = s - row[13]
+    if table[index, 12] > 0.0:
+        into = s - table[index, 13]
         if into <= 0.0:
             return 0.0, 0.0
         if into < taper:
             angle = _PI * into / taper
             weight = 0.5 * (1.0 - math.cos(angle))
             weight_slope = 0.5 * _PI / taper * math.sin(angle)
-    if row[14] > 0.0:
-        before = row[15] - s
+    if table[index, 14] > 0.0:
+        before = table[index, 15] - s
         if before <= 0.0:
             return 0.0, 0.0
         if before < taper:
@@ -118,8 +133,15 @@ def sandwave_window(row, s):
 @compiled
 def sandwave_along(row, s):
     """Height and slope ``(h, dh/ds)`` of a sandwave train at distance ``s`` along it."""
-    inverse_wavelength, phase_fraction, lee, half = row[3], row[4], row[5], row[6]
-    lee_rate, stoss_rate, lee_slope, stoss_slope = row[7], row[8], row[9], row[10]
+    return _sandwave(row.reshape((1, row.shape[0])), 0, s)
+
+
+@compiled_inline
+def _sandwave(table, index, s):
+    inverse_wavelength, phase_fraction = table[index, 3], table[index, 4]
+    lee, half = table[index, 5], table[index, 6]
+    lee_rate, stoss_rate = table[index, 7], table[index, 8]
+    lee_slope, stoss_slope = table[index, 9], table[index, 10]
     u = (s * inverse_wavelength + phase_fraction) % 1.0
     if u < lee:
         angle = u * lee_rate
@@ -129,31 +151,37 @@ def sandwave_along(row, s):
         slope_factor = stoss_slope
     value = half * math.cos(angle)
     slope = -slope_factor * math.sin(angle)
-    if row[11] == 0.0:
+    if table[index, 11] == 0.0:
         return value, slope
-    weight, weight_slope = sandwave_window(row, s)
+    weight, weight_slope = _window(table, index, s)
     return weight * value, weight_slope * value + weight * slope
 
 
 @compiled
 def component_point(row, x, y):
     """``(h, h_x, h_y)`` of one encoded component at world (x, y) [m]."""
-    if row[0] == PLANE:
-        return x * row[1] + y * row[2], row[1], row[2]
-    cosine, sine = row[1], row[2]
-    if row[0] == SANDWAVE:
-        value, slope = sandwave_along(row, x * cosine + y * sine)
+    return _component(row.reshape((1, row.shape[0])), 0, x, y)
+
+
+@compiled_inline
+def _component(table, index, x, y):
+    kind = table[index, 0]
+    if kind == PLANE:
+        return x * table[index, 1] + y * table[index, 2], table[index, 1], table[index, 2]
+    cosine, sine = table[index, 1], table[index, 2]
+    if kind == SANDWAVE:
+        value, slope = _sandwave(table, index, x * cosine + y * sine)
     else:
-        value, slope = feature_along(row, x * cosine + y * sine)
+        value, slope = _feature(table, index, x * cosine + y * sine)
     return value, slope * cosine, slope * sine
 
 
-@compiled
+@compiled_inline
 def terrain_point(table, x, y):
     """``(h, h_x, h_y)`` of the sum of the encoded components at world (x, y) [m]."""
     height = slope_x = slope_y = 0.0
     for index in range(table.shape[0]):
-        value, along, across = component_point(table[index], x, y)
+        value, along, across = _component(table, index, x, y)
         height += value
         slope_x += along
         slope_y += across

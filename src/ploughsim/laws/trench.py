@@ -13,17 +13,17 @@ floor), ahead of the last it is held level (not yet cut). See
 
 from __future__ import annotations
 
-from ploughsim.laws.compiled import compiled
+from ploughsim.laws.compiled import compiled_inline
 
 
-@compiled
+@compiled_inline
 def _between(column, index, weight):
     if weight == 0.0:
         return column[index]
     return column[index] + weight * (column[index + 1] - column[index])
 
 
-@compiled
+@compiled_inline
 def trench_floor_law(xs, zs, ys, cross_slopes, count, slope, x, y, across):
     """Floor elevation [m] under world (x, y) [m]; ``across`` False: on the tip's line."""
     last = count - 1

@@ -30,11 +30,22 @@ def _cache_folder() -> str:
 _FOLDER = _cache_folder()
 
 
-def compiled(function):
+def compiled(function, inline: str = "never"):
     """``numba.njit(cache=True, fastmath=False, nogil=True)`` with the engine's cache folder."""
     previous = numba.config.CACHE_DIR
     numba.config.CACHE_DIR = _FOLDER
     try:
-        return numba.njit(cache=True, fastmath=False, nogil=True)(function)
+        return numba.njit(cache=True, fastmath=False, nogil=True, inline=inline)(function)
     finally:
         numba.config.CACHE_DIR = previous
+
+
+def compiled_inline(function):
+    """:func:`compiled`, and inlined into its compiled callers (numba IR inlining).
+
+    For the step's inner functions that take many arrays (the system and input tuples,
+    the workspaces): a compiled call owns its array arguments, two atomic reference
+    counts each, which cost as much as the residual's arithmetic. Same arithmetic, same
+    results; the whole Newton step compiles into a few functions.
+    """
+    return compiled(function, inline="always")

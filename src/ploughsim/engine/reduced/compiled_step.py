@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ploughsim.engine.reduced.compiled import compiled
+from ploughsim.engine.reduced.compiled import compiled, compiled_inline
 from ploughsim.engine.reduced.dense_lu import lu_factor, lu_solve
 from ploughsim.engine.reduced.equations import (
     COORDINATES,
@@ -91,7 +91,7 @@ def predict(q, rates, accelerations, algorithmic, x, step, coefficients):
     return new_q, new_rates, new_algorithmic
 
 
-@compiled
+@compiled_inline
 def predict_into(
     q, rates, accelerations, algorithmic, x, step, coefficients, new_q, new_rates,
     new_algorithmic,
@@ -123,7 +123,7 @@ def step_loads(system, inputs, kinematics, time):
     return force, torque, elements
 
 
-@compiled
+@compiled_inline
 def step_loads_into(system, inputs, kinematics, time, force, torque, elements, heights, vessel):
     """:func:`step_loads` into ``force``, ``torque``, ``elements``; ``heights`` (heel
     points,) and ``vessel`` (2, 3) are scratch. The vessel moves linearly in the step."""
@@ -168,7 +168,7 @@ def residual(system, inputs, q, rates, x, time):
     return result, kinematics[:6], force, elements
 
 
-@compiled
+@compiled_inline
 def residual_into(system, inputs, q, rates, x, time, evaluation):
     """:func:`residual` into ``evaluation`` (:func:`evaluation_workspace`): its residual,
     and the kinematics, loads and CG accelerations it was formed from. The equations of
@@ -199,7 +199,7 @@ def residual_into(system, inputs, q, rates, x, time, evaluation):
             result[k] = x[k]
 
 
-@compiled
+@compiled_inline
 def _largest(values):
     # max |v|, NaN if any value is not finite
     largest = 0.0

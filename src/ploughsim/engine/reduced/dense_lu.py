@@ -16,7 +16,7 @@ matrix (:func:`ploughsim.engine.reduced.compiled_step.iteration_storage`).
 
 from __future__ import annotations
 
-from ploughsim.engine.reduced.compiled import compiled
+from ploughsim.engine.reduced.compiled import compiled, compiled_inline
 
 
 @compiled
@@ -52,7 +52,7 @@ def lu_factor(matrix, pivots) -> bool:
     return True
 
 
-@compiled
+@compiled_inline
 def lu_solve(factors, pivots, right_hand_side, solution) -> None:
     """``solution`` = A^-1 ``right_hand_side`` from :func:`lu_factor`'s factors and swaps."""
     size = factors.shape[0]

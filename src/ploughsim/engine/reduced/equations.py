@@ -53,7 +53,7 @@ import math
 
 import numpy as np
 
-from ploughsim.engine.reduced.compiled import compiled
+from ploughsim.engine.reduced.compiled import compiled, compiled_inline
 
 #: Coordinate count and body count of the tree.
 COORDINATES = 11
@@ -69,13 +69,13 @@ ANCESTORS[3, 8] = ANCESTORS[5, 8] = ANCESTORS[5, 10] = True
 _ORIGIN_BODY = np.array([0, 0, 0, 0, 0, 0, 1, 2, 3, 4, 5], dtype=np.int64)
 
 
-@compiled
+@compiled_inline
 def _cross(a0, a1, a2, b0, b1, b2):
     # a tuple, not an array: no allocation in the inner loops
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
-@compiled
+@compiled_inline
 def rotate(rotation, v0, v1, v2):
     """rotation @ (v0, v1, v2) as a tuple (no BLAS call for a 3-vector)."""
     return (
@@ -107,28 +107,35 @@ def _world_inertia(rotation, inertia):
     return world
 
 
-@compiled
-def _turn(rotation, axis, angle, out):
-    """out = rotation @ R_axis(angle) for axis 0 (x), 1 (y) or 2 (z)."""
+@compiled_inline
+def _turn(source, source_index, axis, angle, out, out_index):
+    """out[out_index] = source[source_index] @ R_axis(angle) for axis 0 (x), 1 (y), 2 (z).
+
+    Stacks and indices, not (3, 3) views: a view costs two atomic reference counts."""
     c, s = math.cos(angle), math.sin(angle)
     for row in range(3):
-        r0, r1, r2 = rotation[row, 0], rotation[row, 1], rotation[row, 2]
+        r0 = source[source_index, row, 0]
+        r1 = source[source_index, row, 1]
+        r2 = source[source_index, row, 2]
         if axis == 0:
-            out[row, 0], out[row, 1], out[row, 2] = r0, r1 * c + r2 * s, -r1 * s + r2 * c
+            first, second, third = r0, r1 * c + r2 * s, -r1 * s + r2 * c
         elif axis == 1:
-            out[row, 0], out[row, 1], out[row, 2] = r0 * c - r2 * s, r1, r0 * s + r2 * c
+            first, second, third = r0 * c - r2 * s, r1, r0 * s + r2 * c
         else:
-            out[row, 0], out[row, 1], out[row, 2] = r0 * c + r1 * s, -r0 * s + r1 * c, r2
+            first, second, third = r0 * c + r1 * s, -r0 * s + r1 * c, r2
+        out[out_index, row, 0] = first
+        out[out_index, row, 1] = second
+        out[out_index, row, 2] = third
 
 
-@compiled
-def _place(positions, rotations, parent, child, local):
-    """positions[child] = positions[parent] + rotations[parent] @ local."""
+@compiled_inline
+def _place(positions, rotations, parent, child, l0, l1, l2):
+    """positions[child] = positions[parent] + rotations[parent] @ (l0, l1, l2)."""
     for row in range(3):
         positions[child, row] = positions[parent, row] + (
-            rotations[parent, row, 0] * local[0]
-            + rotations[parent, row, 1] * local[1]
-            + rotations[parent, row, 2] * local[2]
+            rotations[parent, row, 0] * l0
+            + rotations[parent, row, 1] * l1
+            + rotations[parent, row, 2] * l2
         )
 
 
@@ -195,7 +202,7 @@ def kinematics_views(buffer):
     return positions, rotations, jacobians, velocities, angular_velocities, bias, frames, axes
 
 
-@compiled
+@compiled_inline
 def tree_kinematics_into(q, rates, ancestors, pivot, hinges, pins, kinematics):
     """:func:`tree_kinematics` written into ``kinematics`` (:func:`kinematics_workspace`).
 
@@ -205,23 +212,22 @@ def tree_kinematics_into(q, rates, ancestors, pivot, hinges, pins, kinematics):
     positions, rotations, jacobians, velocities, angular_velocities, bias, frames, scratch = (
         kinematics
     )
-    yaw_rotation, work = frames[0], frames[1]
-    # R_z(yaw), as _turn gives it from the identity
+    # frames[0] = R_z(yaw) (as turning the identity gives it), frames[1] = it R_y(-pitch)
     c, s = math.cos(q[5]), math.sin(q[5])
-    yaw_rotation[0, 0], yaw_rotation[0, 1], yaw_rotation[0, 2] = c, -s, 0.0
-    yaw_rotation[1, 0], yaw_rotation[1, 1], yaw_rotation[1, 2] = s, c, 0.0
-    yaw_rotation[2, 0], yaw_rotation[2, 1], yaw_rotation[2, 2] = 0.0, 0.0, 1.0
-    _turn(yaw_rotation, 1, -q[4], work)
-    _turn(work, 0, q[3], rotations[0])
+    frames[0, 0, 0], frames[0, 0, 1], frames[0, 0, 2] = c, -s, 0.0
+    frames[0, 1, 0], frames[0, 1, 1], frames[0, 1, 2] = s, c, 0.0
+    frames[0, 2, 0], frames[0, 2, 1], frames[0, 2, 2] = 0.0, 0.0, 1.0
+    _turn(frames, 0, 1, -q[4], frames, 1)
+    _turn(frames, 1, 0, q[3], rotations, 0)
     positions[0, 0], positions[0, 1], positions[0, 2] = q[0], q[1], q[2]
-    _turn(rotations[0], 2, q[6], rotations[1])
-    _place(positions, rotations, 0, 1, pivot)
+    _turn(rotations, 0, 2, q[6], rotations, 1)
+    _place(positions, rotations, 0, 1, pivot[0], pivot[1], pivot[2])
     for side in range(2):
         arm, shoe = 2 + side, 4 + side
-        _turn(rotations[1], 1, q[7 + side], rotations[arm])
-        _place(positions, rotations, 1, arm, hinges[side])
-        _turn(rotations[arm], 1, q[9 + side], rotations[shoe])
-        _place(positions, rotations, arm, shoe, pins[side])
+        _turn(rotations, 1, 1, q[7 + side], rotations, arm)
+        _place(positions, rotations, 1, arm, hinges[side, 0], hinges[side, 1], hinges[side, 2])
+        _turn(rotations, arm, 1, q[9 + side], rotations, shoe)
+        _place(positions, rotations, arm, shoe, pins[side, 0], pins[side, 1], pins[side, 2])
 
     # axis a_k of each rotational coordinate; the body whose reference point is o_k
     axes, carriers, axis_rates = scratch[0], scratch[1], scratch[2]
@@ -231,8 +237,8 @@ def tree_kinematics_into(q, rates, ancestors, pivot, hinges, pins, kinematics):
         for side in range(2):
             axes[7 + side, row] = rotations[1, row, 1]
             axes[9 + side, row] = rotations[2 + side, row, 1]
-    axes[4, 0] = -yaw_rotation[0, 1]
-    axes[4, 1] = -yaw_rotation[1, 1]
+    axes[4, 0] = -frames[0, 0, 1]
+    axes[4, 1] = -frames[0, 1, 1]
     axes[4, 2] = 0.0
     axes[5, 0], axes[5, 1], axes[5, 2] = 0.0, 0.0, 1.0
 
@@ -447,7 +453,7 @@ def joint_reactions(
     return hinges, pins
 
 
-@compiled
+@compiled_inline
 def motion_residual_into(
     rotations,
     jacobians,
@@ -483,27 +489,38 @@ def motion_residual_into(
     ``M @ x + c - Q`` to rounding (tested). Also writes each CG's acceleration
     :math:`\mathbf a_c` (6, 3) [m/s2] into ``cg_accelerations``, for the joint reactions.
     """
+    # every body's arrays indexed in place, not through row views (each view costs two
+    # atomic reference counts)
     size = accelerations.shape[0]
     for k in range(size):
         result[k] = 0.0
     for body in range(6):
-        rotation, jacobian = rotations[body], jacobians[body]
-        omega, local = angular_velocities[body], centres_of_gravity[body]
-        lever = rotate(rotation, local[0], local[1], local[2])
+        omega0, omega1, omega2 = (
+            angular_velocities[body, 0],
+            angular_velocities[body, 1],
+            angular_velocities[body, 2],
+        )
+        lever = _rotate_stacked(
+            rotations,
+            body,
+            centres_of_gravity[body, 0],
+            centres_of_gravity[body, 1],
+            centres_of_gravity[body, 2],
+        )
         linear0, linear1, linear2 = bias[body, 0], bias[body, 1], bias[body, 2]
         alpha0, alpha1, alpha2 = bias[body, 3], bias[body, 4], bias[body, 5]
         for k in range(size):
             if ancestors[body, k]:
                 xk = accelerations[k]
-                linear0 += jacobian[0, k] * xk
-                linear1 += jacobian[1, k] * xk
-                linear2 += jacobian[2, k] * xk
-                alpha0 += jacobian[3, k] * xk
-                alpha1 += jacobian[4, k] * xk
-                alpha2 += jacobian[5, k] * xk
+                linear0 += jacobians[body, 0, k] * xk
+                linear1 += jacobians[body, 1, k] * xk
+                linear2 += jacobians[body, 2, k] * xk
+                alpha0 += jacobians[body, 3, k] * xk
+                alpha1 += jacobians[body, 4, k] * xk
+                alpha2 += jacobians[body, 5, k] * xk
         tangential = _cross(alpha0, alpha1, alpha2, lever[0], lever[1], lever[2])
-        spin = _cross(omega[0], omega[1], omega[2], lever[0], lever[1], lever[2])
-        centripetal = _cross(omega[0], omega[1], omega[2], spin[0], spin[1], spin[2])
+        spin = _cross(omega0, omega1, omega2, lever[0], lever[1], lever[2])
+        centripetal = _cross(omega0, omega1, omega2, spin[0], spin[1], spin[2])
         mass = masses[body]
         cg0 = linear0 + tangential[0] + centripetal[0]
         cg1 = linear1 + tangential[1] + centripetal[1]
@@ -512,14 +529,21 @@ def motion_residual_into(
         cg_accelerations[body, 2] = cg2
         inertial0, inertial1, inertial2 = mass * cg0, mass * cg1, mass * cg2
         # world inertia applied as R (I_local (R^T w)): no 3 x 3 product formed
-        inertia = inertias[body]
-        local_alpha = _rotate_back(rotation, alpha0, alpha1, alpha2)
-        local_omega = _rotate_back(rotation, omega[0], omega[1], omega[2])
-        turned_alpha = rotate(inertia, local_alpha[0], local_alpha[1], local_alpha[2])
-        turned_omega = rotate(inertia, local_omega[0], local_omega[1], local_omega[2])
-        angular = rotate(rotation, turned_alpha[0], turned_alpha[1], turned_alpha[2])
-        momentum = rotate(rotation, turned_omega[0], turned_omega[1], turned_omega[2])
-        gyroscopic = _cross(omega[0], omega[1], omega[2], momentum[0], momentum[1], momentum[2])
+        local_alpha = _rotate_back_stacked(rotations, body, alpha0, alpha1, alpha2)
+        local_omega = _rotate_back_stacked(rotations, body, omega0, omega1, omega2)
+        turned_alpha = _rotate_stacked(
+            inertias, body, local_alpha[0], local_alpha[1], local_alpha[2]
+        )
+        turned_omega = _rotate_stacked(
+            inertias, body, local_omega[0], local_omega[1], local_omega[2]
+        )
+        angular = _rotate_stacked(
+            rotations, body, turned_alpha[0], turned_alpha[1], turned_alpha[2]
+        )
+        momentum = _rotate_stacked(
+            rotations, body, turned_omega[0], turned_omega[1], turned_omega[2]
+        )
+        gyroscopic = _cross(omega0, omega1, omega2, momentum[0], momentum[1], momentum[2])
         moment = _cross(lever[0], lever[1], lever[2], inertial0, inertial1, inertial2)
         force0 = inertial0 - forces[body, 0]
         force1 = inertial1 - forces[body, 1]
@@ -530,26 +554,36 @@ def motion_residual_into(
         for k in range(size):
             if ancestors[body, k]:
                 result[k] += (
-                    jacobian[0, k] * force0
-                    + jacobian[1, k] * force1
-                    + jacobian[2, k] * force2
-                    + jacobian[3, k] * torque0
-                    + jacobian[4, k] * torque1
-                    + jacobian[5, k] * torque2
+                    jacobians[body, 0, k] * force0
+                    + jacobians[body, 1, k] * force1
+                    + jacobians[body, 2, k] * force2
+                    + jacobians[body, 3, k] * torque0
+                    + jacobians[body, 4, k] * torque1
+                    + jacobians[body, 5, k] * torque2
                 )
 
 
-@compiled
-def _rotate_back(rotation, v0, v1, v2):
-    """rotation^T @ (v0, v1, v2) as a tuple."""
+@compiled_inline
+def _rotate_stacked(stack, body, v0, v1, v2):
+    """stack[body] @ (v0, v1, v2) as a tuple, without a view of stack[body]."""
     return (
-        rotation[0, 0] * v0 + rotation[1, 0] * v1 + rotation[2, 0] * v2,
-        rotation[0, 1] * v0 + rotation[1, 1] * v1 + rotation[2, 1] * v2,
-        rotation[0, 2] * v0 + rotation[1, 2] * v1 + rotation[2, 2] * v2,
+        stack[body, 0, 0] * v0 + stack[body, 0, 1] * v1 + stack[body, 0, 2] * v2,
+        stack[body, 1, 0] * v0 + stack[body, 1, 1] * v1 + stack[body, 1, 2] * v2,
+        stack[body, 2, 0] * v0 + stack[body, 2, 1] * v1 + stack[body, 2, 2] * v2,
     )
 
 
-@compiled
+@compiled_inline
+def _rotate_back_stacked(stack, body, v0, v1, v2):
+    """stack[body]^T @ (v0, v1, v2) as a tuple, without a view of stack[body]."""
+    return (
+        stack[body, 0, 0] * v0 + stack[body, 1, 0] * v1 + stack[body, 2, 0] * v2,
+        stack[body, 0, 1] * v0 + stack[body, 1, 1] * v1 + stack[body, 2, 1] * v2,
+        stack[body, 0, 2] * v0 + stack[body, 1, 2] * v1 + stack[body, 2, 2] * v2,
+    )
+
+
+@compiled_inline
 def reactions_from_cg_accelerations(masses, forces, cg_accelerations, hinges, pins):
     """:func:`joint_reactions` from the CG accelerations :func:`motion_residual_into`
     wrote: ``hinges`` and ``pins`` (2, 3) [N], written in place."""

@@ -17,9 +17,9 @@ import math
 
 import numpy as np
 
-from ploughsim.engine.reduced.compiled import compiled
+from ploughsim.engine.reduced.compiled import compiled, compiled_inline
 from ploughsim.engine.reduced.equations import rotate
-from ploughsim.laws.contact import body_points_contact
+from ploughsim.laws.contact import stacked_points_contact
 from ploughsim.laws.mechanism import apply_point_force, apply_weights, two_pin_cylinder
 from ploughsim.laws.share import share_force_law
 from ploughsim.laws.soil import clay_share_law, sand_share_law
@@ -160,7 +160,7 @@ def apply_cylinders(
     return rates
 
 
-@compiled
+@compiled_inline
 def _apply_cylinders(
     positions, rotations, velocities, angular_velocities, model_arrays, laws, commands, force,
     torque,
@@ -175,7 +175,7 @@ def _apply_cylinders(
     )
 
 
-@compiled
+@compiled_inline
 def _depth_cylinder(motion, model_arrays, laws, commands, side, force, torque):
     # frame (1) to arm (2 + side); returns the rate [m/s]
     positions, rotations, velocities, angular_velocities = motion
@@ -196,7 +196,7 @@ def _depth_cylinder(motion, model_arrays, laws, commands, side, force, torque):
     )[2]
 
 
-@compiled
+@compiled_inline
 def _steering_cylinder(motion, model_arrays, laws, commands, side, force, torque):
     # body (0) to frame (1); returns the rate [m/s]
     positions, rotations, velocities, angular_velocities = motion
@@ -230,7 +230,7 @@ def bridle_motion(tip, rotation, velocity, angular_velocity, tow_point):
     return bridle, bridle_velocity
 
 
-@compiled
+@compiled_inline
 def _bridle_motion(tip, rotation, velocity, angular_velocity, tow_point):
     # bridle_motion as six floats: no arrays allocated in the load kernel
     arm = rotate(rotation, tow_point[0], tow_point[1], tow_point[2])
@@ -265,7 +265,7 @@ def towline_at_bridle(
     return bridle, chord, tension, distance, stretch_rate
 
 
-@compiled
+@compiled_inline
 def _towline(
     tip, rotation, velocity, angular_velocity, tow_point, vessel_position, vessel_velocity, line
 ):
@@ -360,7 +360,7 @@ def plough_loads(
     return force, torque, elements
 
 
-@compiled
+@compiled_inline
 def plough_loads_into(
     positions,
     rotations,
@@ -400,12 +400,13 @@ def plough_loads_into(
     apply_weights(positions, rotations, centres_of_gravity, weights, force, torque)
     for side in range(2):
         arm, shoe = 2 + side, 4 + side
-        out = body_points_contact(
+        out = stacked_points_contact(
             shoe_points[side],
-            positions[shoe],
-            rotations[shoe],
-            velocities[shoe],
-            angular_velocities[shoe],
+            positions,
+            rotations,
+            velocities,
+            angular_velocities,
+            shoe,
             terrain,
             _NO_HEIGHTS,
             _NO_NORMALS,
@@ -444,7 +445,9 @@ def plough_loads_into(
                 torque[arm, axis] -= stop_torque * rotations[arm, axis, 1]
 
     # heel on the trench floor, share in the soil (the body's reference point is the tip)
+    # the body's rows as views once here (each view costs two atomic reference counts)
     tip, rotation = positions[0], rotations[0]
+    velocity, angular_velocity = velocities[0], angular_velocities[0]
     for index in range(heel_points.shape[0]):
         world = rotate(
             rotation, heel_points[index, 0], heel_points[index, 1], heel_points[index, 2]
@@ -460,12 +463,13 @@ def plough_loads_into(
             tip[1] + world[1],
             True,
         )
-    out = body_points_contact(
+    out = stacked_points_contact(
         heel_points,
-        tip,
-        rotation,
-        velocities[0],
-        angular_velocities[0],
+        positions,
+        rotations,
+        velocities,
+        angular_velocities,
+        0,
         terrain,
         heights,
         _NO_NORMALS,
@@ -483,19 +487,21 @@ def plough_loads_into(
     heading_x, heading_y = rotation[0, 0], rotation[1, 0]
     heading = math.sqrt(heading_x * heading_x + heading_y * heading_y)
     forward_speed = (velocities[0, 0] * heading_x + velocities[0, 1] * heading_y) / heading
-    p = laws[SOIL_PARAMETERS:]
+    p = SOIL_PARAMETERS
     if laws[SOIL_KIND] == SAND:
         static, rate_term, vertical, lateral = sand_share_law(
-            depth, forward_speed, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
-        )
+            depth, forward_speed, laws[p], laws[p + 1], laws[p + 2], laws[p + 3],
+            laws[p + 4], laws[p + 5], laws[p + 6], laws[p + 7],
+        )  # fmt: skip
     else:
         static, rate_term, vertical, lateral = clay_share_law(
-            depth, forward_speed, p[0], p[1], p[2], p[3], p[4], p[5]
-        )
+            depth, forward_speed, laws[p], laws[p + 1], laws[p + 2], laws[p + 3],
+            laws[p + 4], laws[p + 5],
+        )  # fmt: skip
     share = share_force_law(
         rotation,
-        velocities[0],
-        angular_velocities[0],
+        velocity,
+        angular_velocity,
         depth,
         static + rate_term,
         lateral,
@@ -528,7 +534,7 @@ def plough_loads_into(
     )
 
     bridle, chord, tension, distance, _ = _towline(
-        tip, rotation, velocities[0], angular_velocities[0], tow_point,
+        tip, rotation, velocity, angular_velocity, tow_point,
         vessel_position, vessel_velocity, line,
     )  # fmt: skip
     if tension > 0.0:
