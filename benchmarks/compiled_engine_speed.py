@@ -31,12 +31,12 @@ import os
 import sys
 import time
 
-import numba
 import numpy as np
 
 import ploughsim
 import ploughsim.cosimulation.compiled_loop as compiled_loop
 from ploughsim.engine.reduced import ReducedPlough
+from ploughsim.engine.reduced.compiled import compiled
 from ploughsim.engine.reduced.compiled_step import (
     evaluation_workspace,
     iteration_storage,
@@ -95,7 +95,9 @@ class Timings:
         _Engine.co_simulated_steps = timed_block
 
 
-@numba.njit(cache=False)
+# cached in the engine's folder (named by a digest of the engine's and the laws' sources):
+# with the step's functions inlined, compiling these two takes minutes
+@compiled
 def _repeat_residual(system, inputs, state, time_now, count):
     # in one workspace, as the engine's Newton evaluates it
     evaluation = evaluation_workspace(system[8][3].shape[0])
@@ -106,7 +108,7 @@ def _repeat_residual(system, inputs, state, time_now, count):
     return total
 
 
-@numba.njit(cache=False)
+@compiled
 def _repeat_loads(system, inputs, state, time_now, count):
     evaluation = evaluation_workspace(system[8][3].shape[0])
     kinematics, force, torque, elements, heights, vessel = evaluation[:6]
@@ -120,8 +122,9 @@ def _repeat_loads(system, inputs, state, time_now, count):
     return total
 
 
-def compiled_floor(engine: ReducedPlough, count: int) -> float:
-    """Wall time of ``count`` steps from the engine's start in one compiled call [s]."""
+def compiled_floor(engine: ReducedPlough, count: int) -> tuple[float, np.ndarray]:
+    """Wall time of ``count`` steps from the engine's start in one compiled call [s], and
+    the work counters of that call."""
     state = np.array(
         [
             engine._start.q,
@@ -133,7 +136,7 @@ def compiled_floor(engine: ReducedPlough, count: int) -> float:
     inputs = engine._step_inputs(0.0, engine.settings.time_step)
     arguments = (engine._coefficients, float(engine.settings.newton_absolute_tolerance))
 
-    def run(steps):
+    def run(steps, work):
         return run_steps(
             engine._system,
             inputs,
@@ -143,16 +146,17 @@ def compiled_floor(engine: ReducedPlough, count: int) -> float:
             steps,
             *arguments,
             *iteration_storage(),
-            np.zeros(5, dtype=np.int64),
+            work,
         )
 
-    run(2)
+    run(2, np.zeros(5, dtype=np.int64))
+    work = np.zeros(5, dtype=np.int64)
     start = time.perf_counter()
-    taken, _ = run(count)
+    taken, _ = run(count, work)
     seconds = time.perf_counter() - start
     if taken != count:
         raise RuntimeError(f"the floor run stopped after {taken} of {count} steps")
-    return seconds
+    return seconds, work
 
 
 def evaluation_seconds(engine: ReducedPlough) -> tuple[float, float]:
@@ -205,7 +209,7 @@ def main(duration: float = 60.0) -> None:
             ploughsim.simulate(compiled)
             bare = timings.advance
             per_residual, per_loads = evaluation_seconds(engine)
-            floor = compiled_floor(engine, int(round(duration / step)))
+            floor, floor_work = compiled_floor(engine, int(round(duration / step)))
             label = f"{name:<11}{step * 1e3:>4.0f}ms  "
             rows = (
                 ("exudyn, full run", exudyn),
@@ -223,7 +227,14 @@ def main(duration: float = 60.0) -> None:
                 f"{'':<19}work: {steps} steps, {substeps} sub-steps, "
                 f"{iterations / max(steps, 1):.2f} Newton iterations a step, {matrices} matrices,"
                 f" {evaluations} residuals of {per_residual * 1e6:.2f} us (laws"
-                f" {per_loads * 1e6:.2f} us)"
+                f" {per_loads * 1e6:.2f} us); floor {floor / steps * 1e6:.2f} us a step"
+            )
+            print(
+                f"{'':<19}floor: {floor_work[4]} residuals; share of its time: laws"
+                f" {100 * floor_work[4] * per_loads / floor:.0f} %, rest of the residuals"
+                f" {100 * floor_work[4] * (per_residual - per_loads) / floor:.0f} %, Newton"
+                f" (predictor, solve, copies)"
+                f" {100 * (1 - floor_work[4] * per_residual / floor):.0f} %"
             )
             print(
                 f"{'':<19}share of the bare engine's time: laws"
