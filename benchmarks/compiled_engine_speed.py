@@ -15,12 +15,15 @@ the heel on the cut trench, an elastic towline. For each case and step, in one r
   (``run(None)``), the floor the engine itself sets;
 - the compiled engine's floor: the same steps in one compiled call (``run_steps``: no
   Python at all between steps; the trench, commands and line held as at the start, the
-  vessel at constant velocity), what a compiled co-simulation loop could reach;
-- a profile of the compiled step: the share of its time in the force laws (the
-  ``plough_loads`` kernel, timed in a compiled loop at the run's end state, times the
-  number of evaluations), the rest being the step solve (kinematics, mass matrix, Newton).
+  vessel at constant velocity), what a compiled co-simulation loop could reach, in wall
+  and in CPU (thread) time: the call is single-threaded, so its CPU time is the figure
+  that holds on a loaded machine;
+- a profile of the floor: the share of its CPU time in the force laws (the load kernel,
+  timed in a compiled loop at the run's end state, times the number of residuals), in
+  the rest of the residuals (kinematics, the equations of motion) and in Newton (the
+  predictor, the kept LU factors' solves, copies).
 
-Wall times; the load average is printed before and after (the machine is shared).
+Wall times otherwise; the load average is printed before and after (the machine is shared).
 
     NUMBA_NUM_THREADS=1 .venv/bin/python benchmarks/compiled_engine_speed.py [seconds]
 """
@@ -122,9 +125,10 @@ def _repeat_loads(system, inputs, state, time_now, count):
     return total
 
 
-def compiled_floor(engine: ReducedPlough, count: int) -> tuple[float, np.ndarray]:
-    """Wall time of ``count`` steps from the engine's start in one compiled call [s], and
-    the work counters of that call."""
+def compiled_floor(engine: ReducedPlough, count: int) -> tuple[float, float, np.ndarray]:
+    """Wall and CPU (thread) time of ``count`` steps from the engine's start in one
+    compiled call [s], and the work counters of that call. The CPU time is the figure to
+    compare on a loaded machine: the call is single-threaded compiled code."""
     state = np.array(
         [
             engine._start.q,
@@ -151,27 +155,27 @@ def compiled_floor(engine: ReducedPlough, count: int) -> tuple[float, np.ndarray
 
     run(2, np.zeros(5, dtype=np.int64))
     work = np.zeros(5, dtype=np.int64)
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), time.thread_time()
     taken, _ = run(count, work)
-    seconds = time.perf_counter() - start
+    seconds, cpu = time.perf_counter() - start, time.thread_time() - start_cpu
     if taken != count:
         raise RuntimeError(f"the floor run stopped after {taken} of {count} steps")
-    return seconds, work
+    return seconds, cpu, work
 
 
 def evaluation_seconds(engine: ReducedPlough) -> tuple[float, float]:
-    """Wall times of one residual and of its loads alone, in a compiled loop [s]."""
+    """CPU (thread) times of one residual and of its loads alone, in a compiled loop [s]."""
     state = np.array([engine._state.q, engine._state.rates, engine._state.accelerations])
     inputs = engine._step_inputs(engine.time, engine.settings.time_step)
     count = 20000
     _repeat_residual(engine._system, inputs, state, engine.time, 10)
-    start = time.perf_counter()
+    start = time.thread_time()
     _repeat_residual(engine._system, inputs, state, engine.time, count)
-    whole = (time.perf_counter() - start) / count
+    whole = (time.thread_time() - start) / count
     _repeat_loads(engine._system, inputs, state, engine.time, 10)
-    start = time.perf_counter()
+    start = time.thread_time()
     _repeat_loads(engine._system, inputs, state, engine.time, count)
-    return whole, (time.perf_counter() - start) / count
+    return whole, (time.thread_time() - start) / count
 
 
 def main(duration: float = 60.0) -> None:
@@ -209,7 +213,7 @@ def main(duration: float = 60.0) -> None:
             ploughsim.simulate(compiled)
             bare = timings.advance
             per_residual, per_loads = evaluation_seconds(engine)
-            floor, floor_work = compiled_floor(engine, int(round(duration / step)))
+            floor, floor_cpu, floor_work = compiled_floor(engine, int(round(duration / step)))
             label = f"{name:<11}{step * 1e3:>4.0f}ms  "
             rows = (
                 ("exudyn, full run", exudyn),
@@ -219,6 +223,7 @@ def main(duration: float = 60.0) -> None:
                 ("fast path, compiled calls", fast_compiled),
                 ("compiled, bare (no Python per step)", bare),
                 ("compiled, floor (one compiled call)", floor),
+                ("compiled, floor, CPU time", floor_cpu),
             )
             for path, seconds in rows:
                 print(f"{label}{path:<34}{seconds:>8.3f}{duration / seconds:>9.0f}")
@@ -227,14 +232,14 @@ def main(duration: float = 60.0) -> None:
                 f"{'':<19}work: {steps} steps, {substeps} sub-steps, "
                 f"{iterations / max(steps, 1):.2f} Newton iterations a step, {matrices} matrices,"
                 f" {evaluations} residuals of {per_residual * 1e6:.2f} us (laws"
-                f" {per_loads * 1e6:.2f} us); floor {floor / steps * 1e6:.2f} us a step"
+                f" {per_loads * 1e6:.2f} us); floor {floor_cpu / steps * 1e6:.2f} us a step (CPU)"
             )
             print(
                 f"{'':<19}floor: {floor_work[4]} residuals; share of its time: laws"
-                f" {100 * floor_work[4] * per_loads / floor:.0f} %, rest of the residuals"
-                f" {100 * floor_work[4] * (per_residual - per_loads) / floor:.0f} %, Newton"
+                f" {100 * floor_work[4] * per_loads / floor_cpu:.0f} %, rest of the residuals"
+                f" {100 * floor_work[4] * (per_residual - per_loads) / floor_cpu:.0f} %, Newton"
                 f" (predictor, solve, copies)"
-                f" {100 * (1 - floor_work[4] * per_residual / floor):.0f} %"
+                f" {100 * (1 - floor_work[4] * per_residual / floor_cpu):.0f} %"
             )
             print(
                 f"{'':<19}share of the bare engine's time: laws"

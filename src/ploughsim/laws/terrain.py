@@ -72,22 +72,21 @@ def feature_row(kind: float, direction: tuple[float, float], position, height, w
     return row
 
 
-# The components read their table row in place, ``table[index, column]``: a row view
-# would cost two atomic reference counts per point in the engine's load kernel. The
-# ``*_along``/``component_point`` functions of one row are the same on a (1, width) view.
+# The components read their table row once into floats and evaluate with plain floats: an
+# array crossing a compiled call costs two atomic reference counts, as much as the
+# arithmetic in the engine's load kernel. The row functions are the same on one row.
 
 
 @compiled
 def feature_along(row, s):
     """Height and slope ``(h, dh/ds)`` of a step or a bump at distance ``s`` [m]."""
-    return _feature(row.reshape((1, row.shape[0])), 0, s)
+    return _feature(row[0], row[3], row[4], row[5], s)
 
 
 @compiled_inline
-def _feature(table, index, s):
-    position, height, width = table[index, 3], table[index, 4], table[index, 5]
+def _feature(kind, position, height, width, s):
     offset = (s - position) / width
-    if table[index, 0] == STEP:
+    if kind == STEP:
         if offset <= -0.5:
             return 0.0, 0.0
         if offset >= 0.5:
@@ -103,23 +102,22 @@ def _feature(table, index, s):
 @compiled
 def sandwave_window(row, s):
     """Half-cosine fade ``(w, dw/ds)`` of a bounded train at distance ``s`` [m]."""
-    return _window(row.reshape((1, row.shape[0])), 0, s)
+    return _window(row[12], row[13], row[14], row[15], row[16], s)
 
 
 @compiled_inline
-def _window(table, index, s):
-    taper = table[index, 16]
+def _window(has_start, start, has_end, end, taper, s):
     weight, weight_slope = 1.0, 0.0
-    if table[index, 12] > 0.0:
-        into = s - table[index, 13]
+    if has_start > 0.0:
+        into = s - start
         if into <= 0.0:
             return 0.0, 0.0
         if into < taper:
             angle = _PI * into / taper
             weight = 0.5 * (1.0 - math.cos(angle))
             weight_slope = 0.5 * _PI / taper * math.sin(angle)
-    if table[index, 14] > 0.0:
-        before = table[index, 15] - s
+    if has_end > 0.0:
+        before = end - s
         if before <= 0.0:
             return 0.0, 0.0
         if before < taper:
@@ -153,7 +151,10 @@ def _sandwave(table, index, s):
     slope = -slope_factor * math.sin(angle)
     if table[index, 11] == 0.0:
         return value, slope
-    weight, weight_slope = _window(table, index, s)
+    weight, weight_slope = _window(
+        table[index, 12], table[index, 13], table[index, 14], table[index, 15],
+        table[index, 16], s,
+    )  # fmt: skip
     return weight * value, weight_slope * value + weight * slope
 
 
@@ -172,7 +173,9 @@ def _component(table, index, x, y):
     if kind == SANDWAVE:
         value, slope = _sandwave(table, index, x * cosine + y * sine)
     else:
-        value, slope = _feature(table, index, x * cosine + y * sine)
+        value, slope = _feature(
+            kind, table[index, 3], table[index, 4], table[index, 5], x * cosine + y * sine
+        )
     return value, slope * cosine, slope * sine
 
 

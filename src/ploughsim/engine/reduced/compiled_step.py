@@ -127,9 +127,21 @@ def step_loads(system, inputs, kinematics, time):
 def step_loads_into(system, inputs, kinematics, time, force, torque, elements, heights, vessel):
     """:func:`step_loads` into ``force``, ``torque``, ``elements``; ``heights`` (heel
     points,) and ``vessel`` (2, 3) are scratch. The vessel moves linearly in the step."""
-    arrays, laws, terrain = system[8], system[9], system[10]
-    trench, trench_count, trench_slope, commands, line, vessel_states, vessel_times = inputs
     positions, rotations, _, velocities, angular_velocities, _ = kinematics[:6]
+    _loads_at(
+        system[8], system[9], system[10], inputs, positions, rotations, velocities,
+        angular_velocities, time, force, torque, elements, heights, vessel,
+    )  # fmt: skip
+
+
+@compiled_inline
+def _loads_at(
+    arrays, laws, terrain, inputs, positions, rotations, velocities, angular_velocities, time,
+    force, torque, elements, heights, vessel,
+):  # fmt: skip
+    # step_loads_into with only the arrays the loads need (each array crossing a call
+    # costs two atomic reference counts)
+    trench, trench_count, trench_slope, commands, line, vessel_states, vessel_times = inputs
     fraction = (time - vessel_times[0]) / vessel_times[1]
     for axis in range(3):
         start, end = vessel_states[0, axis], vessel_states[2, axis]
@@ -177,8 +189,11 @@ def residual_into(system, inputs, q, rates, x, time, evaluation):
     ancestors, pivot, hinges, pins, centres, masses, inertias, locked = system[:8]
     kinematics, force, torque, elements, heights, vessel, cg_accelerations, result = evaluation
     tree_kinematics_into(q, rates, ancestors, pivot, hinges, pins, kinematics)
-    _, rotations, jacobians, _, angular_velocities, bias = kinematics[:6]
-    step_loads_into(system, inputs, kinematics, time, force, torque, elements, heights, vessel)
+    positions, rotations, jacobians, velocities, angular_velocities, bias = kinematics[:6]
+    _loads_at(
+        system[8], system[9], system[10], inputs, positions, rotations, velocities,
+        angular_velocities, time, force, torque, elements, heights, vessel,
+    )  # fmt: skip
     motion_residual_into(
         rotations,
         jacobians,

@@ -500,9 +500,10 @@ def motion_residual_into(
             angular_velocities[body, 1],
             angular_velocities[body, 2],
         )
-        lever = _rotate_stacked(
-            rotations,
-            body,
+        rotation = _matrix_floats(rotations, body)
+        inertia = _matrix_floats(inertias, body)
+        lever = _apply(
+            rotation,
             centres_of_gravity[body, 0],
             centres_of_gravity[body, 1],
             centres_of_gravity[body, 2],
@@ -529,20 +530,12 @@ def motion_residual_into(
         cg_accelerations[body, 2] = cg2
         inertial0, inertial1, inertial2 = mass * cg0, mass * cg1, mass * cg2
         # world inertia applied as R (I_local (R^T w)): no 3 x 3 product formed
-        local_alpha = _rotate_back_stacked(rotations, body, alpha0, alpha1, alpha2)
-        local_omega = _rotate_back_stacked(rotations, body, omega0, omega1, omega2)
-        turned_alpha = _rotate_stacked(
-            inertias, body, local_alpha[0], local_alpha[1], local_alpha[2]
-        )
-        turned_omega = _rotate_stacked(
-            inertias, body, local_omega[0], local_omega[1], local_omega[2]
-        )
-        angular = _rotate_stacked(
-            rotations, body, turned_alpha[0], turned_alpha[1], turned_alpha[2]
-        )
-        momentum = _rotate_stacked(
-            rotations, body, turned_omega[0], turned_omega[1], turned_omega[2]
-        )
+        local_alpha = _apply_transposed(rotation, alpha0, alpha1, alpha2)
+        local_omega = _apply_transposed(rotation, omega0, omega1, omega2)
+        turned_alpha = _apply(inertia, local_alpha[0], local_alpha[1], local_alpha[2])
+        turned_omega = _apply(inertia, local_omega[0], local_omega[1], local_omega[2])
+        angular = _apply(rotation, turned_alpha[0], turned_alpha[1], turned_alpha[2])
+        momentum = _apply(rotation, turned_omega[0], turned_omega[1], turned_omega[2])
         gyroscopic = _cross(omega0, omega1, omega2, momentum[0], momentum[1], momentum[2])
         moment = _cross(lever[0], lever[1], lever[2], inertial0, inertial1, inertial2)
         force0 = inertial0 - forces[body, 0]
@@ -564,22 +557,32 @@ def motion_residual_into(
 
 
 @compiled_inline
-def _rotate_stacked(stack, body, v0, v1, v2):
-    """stack[body] @ (v0, v1, v2) as a tuple, without a view of stack[body]."""
+def _matrix_floats(stack, body):
+    """stack[body] (3, 3) as nine floats, row by row: no array crosses a call after it."""
     return (
-        stack[body, 0, 0] * v0 + stack[body, 0, 1] * v1 + stack[body, 0, 2] * v2,
-        stack[body, 1, 0] * v0 + stack[body, 1, 1] * v1 + stack[body, 1, 2] * v2,
-        stack[body, 2, 0] * v0 + stack[body, 2, 1] * v1 + stack[body, 2, 2] * v2,
+        stack[body, 0, 0], stack[body, 0, 1], stack[body, 0, 2],
+        stack[body, 1, 0], stack[body, 1, 1], stack[body, 1, 2],
+        stack[body, 2, 0], stack[body, 2, 1], stack[body, 2, 2],
+    )  # fmt: skip
+
+
+@compiled_inline
+def _apply(m, v0, v1, v2):
+    """The nine floats ``m`` (row by row) times (v0, v1, v2), as a tuple."""
+    return (
+        m[0] * v0 + m[1] * v1 + m[2] * v2,
+        m[3] * v0 + m[4] * v1 + m[5] * v2,
+        m[6] * v0 + m[7] * v1 + m[8] * v2,
     )
 
 
 @compiled_inline
-def _rotate_back_stacked(stack, body, v0, v1, v2):
-    """stack[body]^T @ (v0, v1, v2) as a tuple, without a view of stack[body]."""
+def _apply_transposed(m, v0, v1, v2):
+    """The transpose of the nine floats ``m`` times (v0, v1, v2), as a tuple."""
     return (
-        stack[body, 0, 0] * v0 + stack[body, 1, 0] * v1 + stack[body, 2, 0] * v2,
-        stack[body, 0, 1] * v0 + stack[body, 1, 1] * v1 + stack[body, 2, 1] * v2,
-        stack[body, 0, 2] * v0 + stack[body, 1, 2] * v1 + stack[body, 2, 2] * v2,
+        m[0] * v0 + m[3] * v1 + m[6] * v2,
+        m[1] * v0 + m[4] * v1 + m[7] * v2,
+        m[2] * v0 + m[5] * v1 + m[8] * v2,
     )
 
 

@@ -165,56 +165,31 @@ def _apply_cylinders(
     positions, rotations, velocities, angular_velocities, model_arrays, laws, commands, force,
     torque,
 ):  # fmt: skip
-    # apply_cylinders with the rates as a tuple (no allocation in the load kernel)
-    motion = (positions, rotations, velocities, angular_velocities)
+    # apply_cylinders with the rates as a tuple; the four calls written out, so no more
+    # arrays cross a call than the law needs (each costs two atomic reference counts)
+    depth_frame_pins, depth_arm_pins = model_arrays[5], model_arrays[6]
+    steering_body_pins, steering_frame_pins = model_arrays[7], model_arrays[8]
+    p, r, v, w = positions, rotations, velocities, angular_velocities
+    depth_stiffness, depth_damping = laws[DEPTH_STIFFNESS], laws[DEPTH_DAMPING]
+    steering_stiffness, steering_damping = laws[STEERING_STIFFNESS], laws[STEERING_DAMPING]
     return (
-        _depth_cylinder(motion, model_arrays, laws, commands, 0, force, torque),
-        _depth_cylinder(motion, model_arrays, laws, commands, 1, force, torque),
-        _steering_cylinder(motion, model_arrays, laws, commands, 0, force, torque),
-        _steering_cylinder(motion, model_arrays, laws, commands, 1, force, torque),
-    )
-
-
-@compiled_inline
-def _depth_cylinder(motion, model_arrays, laws, commands, side, force, torque):
-    # frame (1) to arm (2 + side); returns the rate [m/s]
-    positions, rotations, velocities, angular_velocities = motion
-    return two_pin_cylinder(
-        positions,
-        rotations,
-        velocities,
-        angular_velocities,
-        1,
-        model_arrays[5][side],
-        2 + side,
-        model_arrays[6][side],
-        laws[DEPTH_STIFFNESS],
-        laws[DEPTH_DAMPING],
-        commands[side],
-        force,
-        torque,
-    )[2]
-
-
-@compiled_inline
-def _steering_cylinder(motion, model_arrays, laws, commands, side, force, torque):
-    # body (0) to frame (1); returns the rate [m/s]
-    positions, rotations, velocities, angular_velocities = motion
-    return two_pin_cylinder(
-        positions,
-        rotations,
-        velocities,
-        angular_velocities,
-        0,
-        model_arrays[7][side],
-        1,
-        model_arrays[8][side],
-        laws[STEERING_STIFFNESS],
-        laws[STEERING_DAMPING],
-        commands[2 + side],
-        force,
-        torque,
-    )[2]
+        two_pin_cylinder(
+            p, r, v, w, 1, depth_frame_pins[0], 2, depth_arm_pins[0], depth_stiffness,
+            depth_damping, commands[0], force, torque,
+        )[2],
+        two_pin_cylinder(
+            p, r, v, w, 1, depth_frame_pins[1], 3, depth_arm_pins[1], depth_stiffness,
+            depth_damping, commands[1], force, torque,
+        )[2],
+        two_pin_cylinder(
+            p, r, v, w, 0, steering_body_pins[0], 1, steering_frame_pins[0], steering_stiffness,
+            steering_damping, commands[2], force, torque,
+        )[2],
+        two_pin_cylinder(
+            p, r, v, w, 0, steering_body_pins[1], 1, steering_frame_pins[1], steering_stiffness,
+            steering_damping, commands[3], force, torque,
+        )[2],
+    )  # fmt: skip
 
 
 @compiled
