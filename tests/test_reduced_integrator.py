@@ -122,3 +122,36 @@ def test_a_compiled_run_whose_newton_cannot_converge_stops_with_a_message():
     results = ploughsim.simulate(scenario)
     assert not results.completed
     assert "Newton did not converge" in results.termination
+
+
+def test_the_compiled_step_refuses_a_matrix_store_without_room_for_its_factors():
+    """The kept LU factors' row interchanges follow the step size in ``matrix_step``
+    (``iteration_storage``); the old one-float store is refused with a message instead
+    of being written past its end."""
+    from ploughsim.engine.reduced.compiled_step import advance, iteration_storage
+    from ploughsim.engine.reduced.plough import ReducedPlough
+
+    engines = []
+    run = ReducedPlough.run
+
+    def kept(engine, on_step):
+        engines.append(engine)
+        return run(engine, on_step)
+
+    scenario = ploughsim.load_scenario("examples/flat_sand.toml").with_changes(
+        {"solver.duration": 0.02, "solver.engine": "compiled"}
+    )
+    ReducedPlough.run = kept
+    try:
+        ploughsim.simulate(scenario)
+    finally:
+        ReducedPlough.run = run
+    engine = engines[-1]
+    state = np.array([engine._state.q, engine._state.rates, engine._state.accelerations,
+                      engine._state.algorithmic])  # fmt: skip
+    arguments = (engine._system, engine._step_inputs(0.0, 0.01), state, 0.0, 0.01,
+                 engine._coefficients, 100.0)  # fmt: skip
+    matrix, _ = iteration_storage()
+    with pytest.raises(ValueError, match="iteration_storage"):
+        advance(*arguments, matrix, np.zeros(1), np.zeros(5, dtype=np.int64))
+    assert advance(*arguments, *iteration_storage(), np.zeros(5, dtype=np.int64))[0]

@@ -341,6 +341,9 @@ def advance_in(
     evaluation's. ``state`` must not be the workspace's own state: a step that is split
     starts again from it."""
     evaluation, vectors, out_state, hinges, pins = workspace
+    if matrix_step.shape[0] < 1 + matrix.shape[0]:
+        # the row interchanges live after the step size (no bounds checks in compiled code)
+        raise ValueError("matrix_step must hold 1 + 11 floats: use iteration_storage()")
     for halvings in range(MAXIMUM_HALVINGS + 1):
         count = 2**halvings
         sub_step = step / count
