@@ -115,7 +115,7 @@ def _repeat_residual(system, inputs, state, time_now, count):
 def _repeat_loads(system, inputs, state, time_now, count):
     evaluation = evaluation_workspace(system[8][3].shape[0])
     kinematics, force, torque, elements, heights, vessel = evaluation[:6]
-    tree_kinematics_into(state[0], state[1], *system[:4], kinematics)
+    tree_kinematics_into(state[0], state[1], system[0], system[1], system[2], system[3], kinematics)
     total = 0.0
     for _ in range(count):
         step_loads_into(

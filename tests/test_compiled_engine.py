@@ -206,8 +206,9 @@ def test_the_kept_lu_factors_solve_as_lapack_does():
     matrices that need row interchanges (zero and tiny diagonals) and on a badly scaled
     one like the iteration matrix (rows of 1e4 kg and of 1e8 N/m times h^2).
 
-    Measured: 4e-16 relative to the solution (cond 1e1-1e5); tolerance 1e-11 catches a
-    wrong interchange or substitution (errors of order 1). A singular matrix is reported.
+    Measured: 1.3e-14 relative to the solution at most (condition numbers 1 to 2e3);
+    tolerance 1e-11 catches a wrong interchange or substitution (errors of order 1). A
+    singular matrix is reported.
     """
     rng = np.random.default_rng(7)
     matrices = [rng.normal(size=(11, 11)) for _ in range(3)]

@@ -124,12 +124,15 @@ def test_a_compiled_run_whose_newton_cannot_converge_stops_with_a_message():
     assert "Newton did not converge" in results.termination
 
 
-def test_the_compiled_step_refuses_a_matrix_store_without_room_for_its_factors():
+def test_the_compiled_step_refuses_a_matrix_store_without_room_for_its_factors(monkeypatch):
     """The kept LU factors' row interchanges follow the step size in ``matrix_step``
     (``iteration_storage``); the old one-float store is refused with a message instead
     of being written past its end."""
+    import ploughsim.cosimulation.compiled_loop as compiled_loop
     from ploughsim.engine.reduced.compiled_step import advance, iteration_storage
     from ploughsim.engine.reduced.plough import ReducedPlough
+
+    monkeypatch.setattr(compiled_loop, "ENABLED", False)  # the engine's own run loop
 
     engines = []
     run = ReducedPlough.run
