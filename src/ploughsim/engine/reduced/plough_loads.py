@@ -18,9 +18,9 @@ import math
 
 import numpy as np
 
-from ploughsim.engine.reduced.compiled import compiled
+from ploughsim.engine.reduced.compiled import compiled, compiled_inline
 from ploughsim.engine.reduced.equations import rotate
-from ploughsim.laws.contact import body_points_contact
+from ploughsim.laws.contact import stacked_points_contact
 from ploughsim.laws.mechanism import apply_point_force, apply_weights, two_pin_cylinder
 from ploughsim.laws.share import share_force_law
 from ploughsim.laws.soil import clay_share_law, sand_share_law
@@ -167,42 +167,44 @@ def apply_cylinders(
     forces to ``force`` and ``torque`` (6, 3); returns their rates (4,) [m/s], depth port,
     starboard, then steering port, starboard
     (:func:`ploughsim.laws.mechanism.two_pin_cylinder`)."""
+    rates = np.empty(4)
+    rates[0], rates[1], rates[2], rates[3] = _apply_cylinders(
+        positions, rotations, velocities, angular_velocities, model_arrays, laws, commands,
+        force, torque,
+    )  # fmt: skip
+    return rates
+
+
+@compiled_inline
+def _apply_cylinders(
+    positions, rotations, velocities, angular_velocities, model_arrays, laws, commands, force,
+    torque,
+):  # fmt: skip
+    # apply_cylinders with the rates as a tuple; the four calls written out, so no more
+    # arrays cross a call than the law needs (each costs two atomic reference counts)
     depth_frame_pins, depth_arm_pins = model_arrays[5], model_arrays[6]
     steering_body_pins, steering_frame_pins = model_arrays[7], model_arrays[8]
-    rates = np.empty(4)
-    for side in range(2):
-        rates[side] = two_pin_cylinder(
-            positions,
-            rotations,
-            velocities,
-            angular_velocities,
-            1,
-            depth_frame_pins[side],
-            2 + side,
-            depth_arm_pins[side],
-            laws[DEPTH_STIFFNESS],
-            laws[DEPTH_DAMPING],
-            commands[side],
-            force,
-            torque,
-        )[2]
-    for side in range(2):
-        rates[2 + side] = two_pin_cylinder(
-            positions,
-            rotations,
-            velocities,
-            angular_velocities,
-            0,
-            steering_body_pins[side],
-            1,
-            steering_frame_pins[side],
-            laws[STEERING_STIFFNESS],
-            laws[STEERING_DAMPING],
-            commands[2 + side],
-            force,
-            torque,
-        )[2]
-    return rates
+    p, r, v, w = positions, rotations, velocities, angular_velocities
+    depth_stiffness, depth_damping = laws[DEPTH_STIFFNESS], laws[DEPTH_DAMPING]
+    steering_stiffness, steering_damping = laws[STEERING_STIFFNESS], laws[STEERING_DAMPING]
+    return (
+        two_pin_cylinder(
+            p, r, v, w, 1, depth_frame_pins[0], 2, depth_arm_pins[0], depth_stiffness,
+            depth_damping, commands[0], force, torque,
+        )[2],
+        two_pin_cylinder(
+            p, r, v, w, 1, depth_frame_pins[1], 3, depth_arm_pins[1], depth_stiffness,
+            depth_damping, commands[1], force, torque,
+        )[2],
+        two_pin_cylinder(
+            p, r, v, w, 0, steering_body_pins[0], 1, steering_frame_pins[0], steering_stiffness,
+            steering_damping, commands[2], force, torque,
+        )[2],
+        two_pin_cylinder(
+            p, r, v, w, 0, steering_body_pins[1], 1, steering_frame_pins[1], steering_stiffness,
+            steering_damping, commands[3], force, torque,
+        )[2],
+    )  # fmt: skip
 
 
 @compiled
@@ -210,14 +212,27 @@ def bridle_motion(tip, rotation, velocity, angular_velocity, tow_point):
     """World position and velocity (3,) of the bridle, the body's ``tow_point`` [m, m/s]:
     :math:`\\mathbf p = \\mathbf p_0 + R\\,\\mathbf r`,
     :math:`\\mathbf v = \\mathbf v_0 + \\boldsymbol\\omega \\times R\\,\\mathbf r`."""
-    bridle_arm = np.array(rotate(rotation, tow_point[0], tow_point[1], tow_point[2]))
-    bridle = tip + bridle_arm
-    omega = angular_velocity
+    px, py, pz, vx, vy, vz = _bridle_motion(tip, rotation, velocity, angular_velocity, tow_point)
+    bridle = np.empty(3)
     bridle_velocity = np.empty(3)
-    bridle_velocity[0] = velocity[0] + omega[1] * bridle_arm[2] - omega[2] * bridle_arm[1]
-    bridle_velocity[1] = velocity[1] + omega[2] * bridle_arm[0] - omega[0] * bridle_arm[2]
-    bridle_velocity[2] = velocity[2] + omega[0] * bridle_arm[1] - omega[1] * bridle_arm[0]
+    bridle[0], bridle[1], bridle[2] = px, py, pz
+    bridle_velocity[0], bridle_velocity[1], bridle_velocity[2] = vx, vy, vz
     return bridle, bridle_velocity
+
+
+@compiled_inline
+def _bridle_motion(tip, rotation, velocity, angular_velocity, tow_point):
+    # bridle_motion as six floats: no arrays allocated in the load kernel
+    arm = rotate(rotation, tow_point[0], tow_point[1], tow_point[2])
+    omega = angular_velocity
+    return (
+        tip[0] + arm[0],
+        tip[1] + arm[1],
+        tip[2] + arm[2],
+        velocity[0] + omega[1] * arm[2] - omega[2] * arm[1],
+        velocity[1] + omega[2] * arm[0] - omega[0] * arm[2],
+        velocity[2] + omega[0] * arm[1] - omega[1] * arm[0],
+    )
 
 
 @compiled
@@ -229,22 +244,37 @@ def towline_at_bridle(
     (:func:`ploughsim.laws.towline.elastic_tension_law`); ``line`` holds stiffness,
     unstretched length, damping and payout rate at ``LINE_*``. One function for the
     loads and the energy audit, so both see the same tension."""
-    bridle, bridle_velocity = bridle_motion(tip, rotation, velocity, angular_velocity, tow_point)
-    chord = vessel_position - bridle
-    closing = vessel_velocity - bridle_velocity
+    bridle_tuple, chord_tuple, tension, distance, stretch_rate = _towline(
+        tip, rotation, velocity, angular_velocity, tow_point, vessel_position, vessel_velocity, line
+    )
+    bridle = np.empty(3)
+    chord = np.empty(3)
+    for axis in range(3):
+        bridle[axis] = bridle_tuple[axis]
+        chord[axis] = chord_tuple[axis]
+    return bridle, chord, tension, distance, stretch_rate
+
+
+@compiled_inline
+def _towline(
+    tip, rotation, velocity, angular_velocity, tow_point, vessel_position, vessel_velocity, line
+):
+    # towline_at_bridle with the bridle and chord as tuples (no allocation)
+    px, py, pz, vx, vy, vz = _bridle_motion(tip, rotation, velocity, angular_velocity, tow_point)
+    chord = (vessel_position[0] - px, vessel_position[1] - py, vessel_position[2] - pz)
     tension, distance, stretch_rate = elastic_tension_law(
         chord[0],
         chord[1],
         chord[2],
-        closing[0],
-        closing[1],
-        closing[2],
+        vessel_velocity[0] - vx,
+        vessel_velocity[1] - vy,
+        vessel_velocity[2] - vz,
         line[LINE_STIFFNESS],
         line[LINE_LENGTH],
         line[LINE_DAMPING],
         line[LINE_PAYOUT],
     )
-    return bridle, chord, tension, distance, stretch_rate
+    return (px, py, pz), chord, tension, distance, stretch_rate
 
 
 @compiled
@@ -293,6 +323,56 @@ def plough_loads(
     vessel_position, vessel_velocity
         The vessel tow point [m, m/s].
     """
+    force = np.empty((6, 3))
+    torque = np.empty((6, 3))
+    elements = np.empty((4, SHARE_OUTPUTS))
+    heights = np.empty(model_arrays[3].shape[0])
+    plough_loads_into(
+        positions,
+        rotations,
+        velocities,
+        angular_velocities,
+        model_arrays,
+        laws,
+        terrain,
+        trench,
+        trench_count,
+        trench_slope,
+        commands,
+        line,
+        vessel_position,
+        vessel_velocity,
+        force,
+        torque,
+        elements,
+        heights,
+    )
+    return force, torque, elements
+
+
+@compiled_inline
+def plough_loads_into(
+    positions,
+    rotations,
+    velocities,
+    angular_velocities,
+    model_arrays,
+    laws,
+    terrain,
+    trench,
+    trench_count,
+    trench_slope,
+    commands,
+    line,
+    vessel_position,
+    vessel_velocity,
+    force,
+    torque,
+    elements,
+    heights,
+):
+    """:func:`plough_loads` written into ``force``, ``torque`` (6, 3) and ``elements``
+    (4, 14), with ``heights`` (heel points,) as scratch: nothing allocated."""
     (
         centres_of_gravity,
         weights,
@@ -304,18 +384,19 @@ def plough_loads(
         _,
         _,
     ) = model_arrays
-    force = np.zeros((6, 3))
-    torque = np.zeros((6, 3))
-    elements = np.zeros((4, SHARE_OUTPUTS))
+    force[:] = 0.0
+    torque[:] = 0.0
+    elements[:] = 0.0
     apply_weights(positions, rotations, centres_of_gravity, weights, force, torque)
     for side in range(2):
         arm, shoe = 2 + side, 4 + side
-        out = body_points_contact(
+        out = stacked_points_contact(
             shoe_points[side],
-            positions[shoe],
-            rotations[shoe],
-            velocities[shoe],
-            angular_velocities[shoe],
+            positions,
+            rotations,
+            velocities,
+            angular_velocities,
+            shoe,
             terrain,
             _NO_HEIGHTS,
             _NO_NORMALS,
@@ -336,11 +417,10 @@ def plough_loads(
                 sine += rotations[arm, row, 0] * rotations[shoe, row, 2]
                 cosine += rotations[arm, row, 0] * rotations[shoe, row, 0]
             pitch = math.atan2(sine, cosine)
-            pin_axis = rotations[arm][:, 1]
             rate = 0.0
             for axis in range(3):
                 rate += (angular_velocities[shoe, axis] - angular_velocities[arm, axis]) * (
-                    pin_axis[axis]
+                    rotations[arm, axis, 1]
                 )
             stop_torque = pitch_stop_law(
                 pitch,
@@ -351,12 +431,13 @@ def plough_loads(
                 laws[STOP_DAMPING],
             )[0]
             for axis in range(3):
-                torque[shoe, axis] += stop_torque * pin_axis[axis]
-                torque[arm, axis] -= stop_torque * pin_axis[axis]
+                torque[shoe, axis] += stop_torque * rotations[arm, axis, 1]
+                torque[arm, axis] -= stop_torque * rotations[arm, axis, 1]
 
     # heel on the trench floor, share in the soil (the body's reference point is the tip)
+    # the body's rows as views once here (each view costs two atomic reference counts)
     tip, rotation = positions[0], rotations[0]
-    heights = np.empty(heel_points.shape[0])
+    velocity, angular_velocity = velocities[0], angular_velocities[0]
     for index in range(heel_points.shape[0]):
         world = rotate(
             rotation, heel_points[index, 0], heel_points[index, 1], heel_points[index, 2]
@@ -372,12 +453,13 @@ def plough_loads(
             tip[1] + world[1],
             True,
         )
-    out = body_points_contact(
+    out = stacked_points_contact(
         heel_points,
-        tip,
-        rotation,
-        velocities[0],
-        angular_velocities[0],
+        positions,
+        rotations,
+        velocities,
+        angular_velocities,
+        0,
         terrain,
         heights,
         _NO_NORMALS,
@@ -395,19 +477,21 @@ def plough_loads(
     heading_x, heading_y = rotation[0, 0], rotation[1, 0]
     heading = math.sqrt(heading_x * heading_x + heading_y * heading_y)
     forward_speed = (velocities[0, 0] * heading_x + velocities[0, 1] * heading_y) / heading
-    p = laws[SOIL_PARAMETERS : SOIL_PARAMETERS + 8]
+    p = SOIL_PARAMETERS
     if laws[SOIL_KIND] == SAND:
         static, rate_term, vertical, lateral = sand_share_law(
-            depth, forward_speed, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
-        )
+            depth, forward_speed, laws[p], laws[p + 1], laws[p + 2], laws[p + 3],
+            laws[p + 4], laws[p + 5], laws[p + 6], laws[p + 7],
+        )  # fmt: skip
     else:
         static, rate_term, vertical, lateral = clay_share_law(
-            depth, forward_speed, p[0], p[1], p[2], p[3], p[4], p[5]
-        )
+            depth, forward_speed, laws[p], laws[p + 1], laws[p + 2], laws[p + 3],
+            laws[p + 4], laws[p + 5],
+        )  # fmt: skip
     share = share_force_law(
         rotation,
-        velocities[0],
-        angular_velocities[0],
+        velocity,
+        angular_velocity,
         depth,
         static + rate_term,
         lateral,
@@ -427,7 +511,7 @@ def plough_loads(
     for index in range(10):
         elements[SHARE_ROW, 4 + index] = share[index]
 
-    apply_cylinders(
+    _apply_cylinders(
         positions,
         rotations,
         velocities,
@@ -440,21 +524,26 @@ def plough_loads(
     )
 
     if held_line(line):  # the dynamic line's force of the last exchange, held
-        bridle, _ = bridle_motion(tip, rotation, velocities[0], angular_velocities[0], tow_point)
-        pull = (line[LINE_FORCE], line[LINE_FORCE + 1], line[LINE_FORCE + 2])
-    else:
-        bridle, chord, tension, distance, _ = towline_at_bridle(
-            tip, rotation, velocities[0], angular_velocities[0], tow_point,
-            vessel_position, vessel_velocity, line,
+        px, py, pz, _, _, _ = _bridle_motion(tip, rotation, velocity, angular_velocity, tow_point)
+        apply_point_force(
+            force, torque, positions, 0, px, py, pz,
+            line[LINE_FORCE], line[LINE_FORCE + 1], line[LINE_FORCE + 2],
         )  # fmt: skip
-        if not tension > 0.0:  # slack
-            return force, torque, elements
-        pull = (
+        return
+    bridle, chord, tension, distance, _ = _towline(
+        tip, rotation, velocity, angular_velocity, tow_point,
+        vessel_position, vessel_velocity, line,
+    )  # fmt: skip
+    if tension > 0.0:
+        apply_point_force(
+            force,
+            torque,
+            positions,
+            0,
+            bridle[0],
+            bridle[1],
+            bridle[2],
             tension * chord[0] / distance,
             tension * chord[1] / distance,
             tension * chord[2] / distance,
         )
-    apply_point_force(
-        force, torque, positions, 0, bridle[0], bridle[1], bridle[2], pull[0], pull[1], pull[2]
-    )
-    return force, torque, elements
