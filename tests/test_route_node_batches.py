@@ -20,7 +20,10 @@ from ploughsim.route_assessment.problem import prepare_route
 
 #: Two beds (depth 1.5 m and 1.3 m on the level), five strengths on the first: the warm
 #: order takes the 1.3 m bed first, then the 1.5 m one from the weakest soil up.
-KEYS = [(0, lnm, 0.0, 1.5) for lnm in (0.3, -0.3, 0.15, 0.0, -0.15)] + [(0, 0.0, 0.0, 1.3)]
+# node keys (unit, ln m, slope along, depth, slope across)
+KEYS = [(0, lnm, 0.0, 1.5, 0.0) for lnm in (0.3, -0.3, 0.15, 0.0, -0.15)] + [
+    (0, 0.0, 0.0, 1.3, 0.0)
+]
 
 
 @pytest.fixture(scope="module")
@@ -50,8 +53,9 @@ def test_a_batch_warm_starts_along_a_bed_and_equals_cold_solves(problem, monkeyp
     monkeypatch.setattr(node_solver, "solve_node", spy)
     batch = case.start_batch()
     warm = [batch({"node": index}) for index in range(len(keys))]
-    # cold at the first node and at the change of bed, then from the node before
-    assert starts == [False, False, True, True, True, True]
+    # cold at the first node, then from the node before: all on the same slopes (the
+    # solution at 1.3 m moved to 1.5 m first, depth_shift.py)
+    assert starts == [False, True, True, True, True, True]
     worst = 0.0
     for name in ("tow_force", "share_depth", "speed", "pitch", "skid_normal_force_port"):
         values = np.array([node[name] for node in warm])
