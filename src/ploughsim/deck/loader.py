@@ -40,24 +40,48 @@ def _soil_keys(model: str) -> set[str]:
     return set()
 
 
+def _resolve_preset(keys: dict[str, Any], kind: str, section: str) -> dict[str, Any]:
+    """``keys`` merged over the preset it names (``section`` names it in errors)."""
+    name = keys["preset"]
+    try:
+        base = load_preset(kind, str(name))
+        if kind == "soils":
+            model = keys.get("model")
+            if model is not None and not _soil_keys(str(model)):
+                raise DeckError(
+                    [(f"{section}.model", f"unknown model {model!r}; allowed: {_SOIL_MODELS}")]
+                )
+            base = soil_preset_for_model(base, model, _soil_keys(model or base["model"]))
+    except KeyError as error:
+        raise DeckError([(f"{section}.preset", str(error.args[0]))]) from None
+    return merge(base, keys)
+
+
+def _resolve_along_track(soil: dict[str, Any]) -> dict[str, Any]:
+    """The soil section with each ``along_track`` entry's soil preset merged in; the
+    merged entry keeps no preset name (a deck written back holds its values)."""
+    entries = soil.get("along_track")
+    if not isinstance(entries, list | tuple):
+        return soil
+    resolved = []
+    for index, entry in enumerate(entries):
+        keys = entry.get("soil") if isinstance(entry, dict) else None
+        if isinstance(keys, dict) and keys.get("preset") is not None:
+            merged = _resolve_preset(keys, "soils", f"soil.along_track[{index}].soil")
+            merged.pop("preset", None)
+            entry = {**entry, "soil": merged}
+        resolved.append(entry)
+    return {**soil, "along_track": resolved}
+
+
 def _resolve_presets(raw: dict[str, Any]) -> dict[str, Any]:
     resolved = dict(raw)
     for section, kind in _PRESET_SECTIONS.items():
         keys = resolved.get(section)
         if isinstance(keys, dict) and "preset" in keys:
-            name = keys["preset"]
-            try:
-                base = load_preset(kind, str(name))
-                if kind == "soils":
-                    model = keys.get("model")
-                    if model is not None and not _soil_keys(str(model)):
-                        raise DeckError(
-                            [("soil.model", f"unknown model {model!r}; allowed: {_SOIL_MODELS}")]
-                        )
-                    base = soil_preset_for_model(base, model, _soil_keys(model or base["model"]))
-            except KeyError as error:
-                raise DeckError([(f"{section}.preset", str(error.args[0]))]) from None
-            resolved[section] = merge(base, keys)
+            resolved[section] = _resolve_preset(keys, kind, section)
+    if isinstance(resolved.get("soil"), dict):
+        resolved["soil"] = _resolve_along_track(resolved["soil"])
     return resolved
 
 

@@ -250,7 +250,33 @@ class Plough(Section):
     steering: Steering
 
 
-class SandCathieWintgens(Section):
+class _SoilLawSection(Section):
+    """Base of the soil law sections: the keys every law has besides its own."""
+
+    along_track: tuple[AlongTrackSoil, ...] = Field(
+        default=(),
+        description="[[soil.along_track]]: other soils from a share-tip x on, in steps "
+        "(this section holds before the first)",
+    )
+
+    @model_validator(mode="after")
+    def _along_track_in_order(self) -> _SoilLawSection:
+        for index, entry in enumerate(self.along_track):
+            if entry.soil.along_track:
+                raise KeyProblem(
+                    f"along_track[{index}].soil.along_track",
+                    "an along-track soil has no along_track of its own",
+                )
+            if index and entry.start <= self.along_track[index - 1].start:
+                raise KeyProblem(
+                    f"along_track[{index}].start",
+                    f"must be greater than along_track[{index - 1}].start "
+                    f"({self.along_track[index - 1].start:g} m), got {entry.start:g} m",
+                )
+        return self
+
+
+class SandCathieWintgens(_SoilLawSection):
     r"""Calibrated sand model of the Cathie & Wintgens (2001) form.
 
     :math:`F = G_s \gamma' D^3 + (1/F_{Darcy} + 1/F_{cap})^{-1}`; the friction term
@@ -275,7 +301,7 @@ class SandCathieWintgens(Section):
     )
 
 
-class ClayUndrained(Section):
+class ClayUndrained(_SoilLawSection):
     r"""Undrained clay model: :math:`F = G_c s_u D^2 (1 + \lambda \log_{10}(V/V_{ref}))`."""
 
     model: Literal["clay_undrained"] = "clay_undrained"
@@ -298,7 +324,7 @@ class ClayUndrained(Section):
     lateral_resistance_ratio: Coefficient = Field(description="sideways over forward [-]")
 
 
-class WedgeMechanics(Section):
+class WedgeMechanics(_SoilLawSection):
     r"""Passive soil resistance integrated over the share and mouldboard surface.
 
     Reece's earth-moving equation with McKyes-Ali factors per strip of the cut trench,
@@ -376,6 +402,21 @@ class WedgeMechanics(Section):
 
 
 Soil = Annotated[SandCathieWintgens | ClayUndrained | WedgeMechanics, Field(discriminator="model")]
+
+
+class AlongTrackSoil(Section):
+    """One ``[[soil.along_track]]`` entry: a soil that holds from the share tip's x
+    ``start`` on, to the next entry's start (:mod:`ploughsim.soil.along_track`); any law,
+    presets allowed (``soil = { preset = "firm-clay" }``)."""
+
+    start: quantity("length", ge=-1.0e6, le=1.0e7) = Field(  # type: ignore[valid-type]
+        description="share-tip x from which this soil holds, in the run's frame [m]"
+    )
+    soil: Soil
+
+
+for _law in (SandCathieWintgens, ClayUndrained, WedgeMechanics):
+    _law.model_rebuild()
 
 
 #: The seabed section: water, planes, sandwave trains, features, bathymetry

@@ -48,6 +48,7 @@ from ploughsim.engine.reduced.plough_loads import (
     law_parameters,
     load_model_arrays,
 )
+from ploughsim.engine.reduced.soil_track import CompiledSoilTrack
 from ploughsim.model.geometry import COORDINATE_COUNT, SHOE_PITCH, Configuration, Pose
 from ploughsim.model.loads import BodyMotion, body_constants, evaluate_loads
 from ploughsim.model.trench import TrenchProfile
@@ -143,6 +144,7 @@ class ReducedPlough(EngineInputs):
         self._reactions = self._joint_reactions(accelerations)
         self.trench = getattr(floor, "__self__", None)
         self.compiled = compiled_case(model) and isinstance(self.trench, TrenchProfile)
+        self.soil_track = None
         if self.compiled:
             self.last_evaluations = CompiledEvaluations()
             self._system = (
@@ -160,6 +162,7 @@ class ReducedPlough(EngineInputs):
             self._matrix = np.zeros((COORDINATE_COUNT, COORDINATE_COUNT))
             self._matrix_step = np.zeros(1)
             self.work = np.zeros(5, dtype=np.int64)
+            self.soil_track = CompiledSoilTrack.of(model.heel_and_share.soil)
 
     # ---- equations -------------------------------------------------------------
     def _kinematics(self, q: np.ndarray, rates: np.ndarray):
@@ -248,6 +251,7 @@ class ReducedPlough(EngineInputs):
             self._current = None
             self._reactions = self._joint_reactions(result.accelerations)
             return True
+        self._update_soil_track()
         state = self._state
         packed = np.array([state.q, state.rates, state.accelerations, state.algorithmic])
         converged, packed, hinges, pins, elements = compiled_advance(
@@ -270,6 +274,12 @@ class ReducedPlough(EngineInputs):
         positions, _, velocities = self._current_kinematics()
         self.last_evaluations.update(elements, positions, velocities)
         return True
+
+    def _update_soil_track(self) -> None:
+        """An along-track soil: its law at the share tip's current x into the kernel's
+        ``laws`` (:mod:`ploughsim.engine.reduced.soil_track`)."""
+        if self.soil_track is not None:
+            self.soil_track.update(self._system[9], float(self._current_kinematics()[0][0][0]))
 
     def _current_kinematics(self, full: bool = False) -> tuple:
         """Positions, velocities (and with ``full`` the rotations and angular velocities)
@@ -332,6 +342,7 @@ class ReducedPlough(EngineInputs):
 
         Returns (steps taken, how the call ended); the engine holds the state reached.
         """
+        self._update_soil_track()
         state = self._state
         packed = np.array([state.q, state.rates, state.accelerations, state.algorithmic])
         trench = self.trench

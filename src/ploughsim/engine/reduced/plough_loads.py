@@ -52,11 +52,15 @@ def compiled_case(model) -> bool:
     """Whether every law of ``model`` has a compiled form the engine can call per step."""
     from ploughsim.model.soil import ClayUndrainedModel, SandCathieWintgensModel
     from ploughsim.model.towline import ElasticTowline
+    from ploughsim.soil.along_track import AlongTrackShareModel
 
     seabed = model.heel_and_share.seabed
+    soil = model.heel_and_share.soil
+    # an along-track soil of compiled laws: the engine sets its row per step (soil_track)
+    laws = soil.models if type(soil) is AlongTrackShareModel else (soil,)
     return (
         seabed.table.shape[0] > 0
-        and type(model.heel_and_share.soil) in (SandCathieWintgensModel, ClayUndrainedModel)
+        and all(type(law) in (SandCathieWintgensModel, ClayUndrainedModel) for law in laws)
         and type(model.towline) is ElasticTowline
         and len({len(shoe.points_local) for shoe in model.shoes}) == 1
     )
@@ -79,8 +83,6 @@ def load_model_arrays(geometry, constants) -> tuple:
 
 def law_parameters(model) -> np.ndarray:
     """The ``laws`` vector of a model for which :func:`compiled_case` holds."""
-    from ploughsim.model.soil import SandCathieWintgensModel
-
     laws = np.zeros(LAW_COUNT)
     shoe = model.shoes[0]
     count = len(shoe.points_local)
@@ -108,8 +110,17 @@ def law_parameters(model) -> np.ndarray:
     laws[STEERING_STIFFNESS] = model.steering_cylinder.stiffness
     laws[STEERING_DAMPING] = model.steering_cylinder.damping
     soil = heel.soil
+    # an along-track soil starts with its first law (the engine sets the tip's per step)
+    laws[SOIL_KIND : SOIL_PARAMETERS + 8] = soil_parameters(getattr(soil, "models", (soil,))[0])
+    return laws
+
+
+def soil_parameters(soil) -> np.ndarray:
+    """The ``laws`` entries ``SOIL_KIND`` to ``SOIL_PARAMETERS + 8`` of a sand or clay law."""
+    from ploughsim.model.soil import SandCathieWintgensModel
+
     if isinstance(soil, SandCathieWintgensModel):
-        laws[SOIL_KIND] = SAND
+        kind = SAND
         values = (
             soil.unit_weight,
             soil.static_coefficient,
@@ -121,7 +132,7 @@ def law_parameters(model) -> np.ndarray:
             soil.lateral_resistance_ratio,
         )
     else:
-        laws[SOIL_KIND] = CLAY
+        kind = CLAY
         values = (
             soil.undrained_shear_strength,
             soil.clay_coefficient,
@@ -132,8 +143,7 @@ def law_parameters(model) -> np.ndarray:
             0.0,
             0.0,
         )
-    laws[SOIL_PARAMETERS : SOIL_PARAMETERS + 8] = values
-    return laws
+    return np.array((kind, *values), dtype=float)
 
 
 @compiled
