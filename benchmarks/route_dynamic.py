@@ -3,22 +3,24 @@
 Usage::
 
     .venv/bin/python benchmarks/route_dynamic.py [--length "300 m"] [--speed "300 m/h"]
-        [--bollard-pull "75 tf"]
+        [--bollard-pull "75 tf"] [--cases best|all] [--workers N]
 
 The deck is the quasi-static benchmark's (``benchmarks/route_assessment.py``: the 180 t
 pipeline plough, elastic towline, 10 ms step) on a straight route of ``--length`` in its
 three units, a third each (dense sand, soft clay, firm clay; at the default bollard pull
 of 75 tf the sand and the firm clay are bollard limited, at 200 tf none), one target of
-1.5 m: three sections, each towed in the time domain on the compiled engine. Printed:
-simulated time, wall time, real-time factor, wall time per km and its extrapolation to
-10 km (wall time grows with the simulated time, so with the length over the speed; the
-three sections' starts are in the measured figure). Measured in one run, on whatever
-else the machine is doing.
+1.5 m: one tow through the three units per case (``--cases best``: the best estimate;
+``all``: low, best and high, in parallel on ``--workers`` processes), on the compiled
+engine. Printed: simulated time, the tows' wall time (the quasi-static table that sets
+their durations apart), real-time factor, wall time per km and its extrapolation to
+10 km (wall time grows with the simulated time, so with the length over the speed).
+Measured in one run, on whatever else the machine is doing (the load average printed).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -77,6 +79,8 @@ def main() -> None:
     parser.add_argument(
         "--bollard-pull", default="75 tf", help='e.g. "200 tf": no unit is then limited'
     )
+    parser.add_argument("--cases", choices=("best", "all"), default="best")
+    parser.add_argument("--workers", type=int, default=None, help="processes for --cases all")
     arguments = parser.parse_args()
     from ploughsim.deck.loader import load_scenario
     from ploughsim.route_assessment.assessment import assess_route_dynamic
@@ -86,16 +90,22 @@ def main() -> None:
         scenario = load_scenario(
             write_deck(Path(folder), length, arguments.speed, arguments.bollard_pull)
         )
+        cases = ("best",) if arguments.cases == "best" else ("low", "best", "high")
         start = time.perf_counter()
-        data = assess_route_dynamic(scenario, progress=True)
-        wall = time.perf_counter() - start
-    simulated = float(data["duration"].sum())
+        data = assess_route_dynamic(
+            scenario, progress=True, cases=cases, workers=arguments.workers or len(cases)
+        )
+        total = time.perf_counter() - start
+    wall = data.attrs["run_seconds"]
+    simulated = float(data["duration"].sum())  # over the cases
     per_km = wall / (length / 1e3)
+    print(f"load average {os.getloadavg()[0]:.1f} (1 min), {os.cpu_count()} cores")
     print(
-        f"dynamic, {length:.0f} m at {arguments.speed}, bollard pull {arguments.bollard_pull}: "
-        f"{data.attrs['sections']} sections "
-        f"({', '.join(data.attrs['section_terminations'])}), {simulated:.0f} s towed, "
-        f"{wall:.1f} s wall ({simulated / wall:.1f}x real time)"
+        f"dynamic, {length:.0f} m at {arguments.speed}, bollard pull {arguments.bollard_pull}, "
+        f"cases {', '.join(cases)}: {data.attrs['sections']} sections in one tow per case "
+        f"({', '.join(data.attrs['tow_terminations'])}), {simulated:.0f} s towed, "
+        f"{wall:.1f} s wall for the tows ({simulated / wall:.1f}x real time), "
+        f"{total:.1f} s in all"
     )
     print(
         f"wall time per km: {per_km:.0f} s ({per_km / 60:.1f} min); 10 km: "

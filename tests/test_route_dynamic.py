@@ -1,6 +1,7 @@
 """Route burial assessment, dynamic mode: the time-domain tow against the quasi-static
-assessment (a second method: steady solves blended from a table), a unit change at its
-KP, the mapping of rows to stations, and refusals of bad input.
+assessment (a second method: steady solves blended from a table) and ``steady_state``, a
+unit change at its KP within one tow, low / best / high as three runs in parallel, a KP
+range, the mapping of rows to stations, and refusals of bad input.
 
 Short routes at a fast set speed (1800 m/h, 0.5 m/s) keep each run to some minutes of
 simulated time on the compiled engine.
@@ -14,9 +15,10 @@ import xarray as xr
 from route_decks import target_table, unit_table, write_deck, write_route
 
 from ploughsim.cli import main
+from ploughsim.deck.errors import DeckError
 from ploughsim.deck.loader import load_scenario
 from ploughsim.route_assessment.assessment import assess_route, assess_route_dynamic
-from ploughsim.route_assessment.sections import route_sections
+from ploughsim.route_assessment.sections import route_sections, towed_stretch
 from ploughsim.route_assessment.station_reduction import StationReduction
 from ploughsim.steady import steady_state
 
@@ -43,9 +45,10 @@ def _deck(tmp_path, units, length, vessel="", spacing="10 m"):
 def test_dynamic_agrees_with_quasi_static_on_a_uniform_flat_section(tmp_path, units, vessel):
     scenario = load_scenario(_deck(tmp_path, units, 60.0, vessel)).with_changes(FAST)
     quasi_static = assess_route(scenario).sel(case="best")
-    dynamic = assess_route_dynamic(scenario)
+    dynamic = assess_route_dynamic(scenario, cases=("best",), workers=1)
     assert dynamic.attrs["mode"] == "dynamic"
-    assert dynamic.attrs["section_terminations"] == ["completed"]
+    assert dynamic.attrs["tow_terminations"] == ["completed"]
+    assert dynamic.attrs["tow_engines"] == ["compiled"]
     best = dynamic.sel(case="best")
     # The issue's 1 %. Measured largest deviations: 7e-11 at the set speed (the run
     # starts in the steady state the table's node is, and stays there); bollard limited,
@@ -63,19 +66,85 @@ def test_dynamic_agrees_with_quasi_static_on_a_uniform_flat_section(tmp_path, un
     assert (best["flag_speed_limited"].values == quasi_static["flag_speed_limited"].values).all()
 
 
-def test_unit_change_shows_at_its_kp_in_dynamic_mode(tmp_path):
+def test_unit_change_shows_at_its_kp_within_one_tow(tmp_path):
     units = unit_table("soft", 0, 40) + unit_table("firm", 40, 80, FIRM)
     scenario = load_scenario(_deck(tmp_path, units, 80.0)).with_changes(FAST)
-    dynamic = assess_route_dynamic(scenario)
-    assert dynamic.attrs["sections"] == 2
-    force = dynamic["tow_force"].sel(case="best").values
+    dynamic = assess_route_dynamic(scenario, cases=("best",), workers=1)
+    assert dynamic.attrs["sections"] == 2 and dynamic.attrs["tow_terminations"] == ["completed"]
+    best = dynamic.sel(case="best")
+    force, peak = best["tow_force"].values, best["tow_force_peak"].values
     kp = dynamic["kp"].values
-    soft = scenario.with_changes({"control.target_depth": 1.5})
-    firm = soft.with_changes({"soil.undrained_shear_strength": 8000.0})
-    # each side of KP 40 m tows in its own unit (each section starts in its steady state)
-    np.testing.assert_allclose(force[kp < 40], steady_state(soft).tow_force, rtol=0.01)
-    np.testing.assert_allclose(force[kp >= 40], steady_state(firm).tow_force, rtol=0.01)
-    assert force[kp >= 40][0] > force[kp < 40][-1] * 1.02
+    soft = steady_state(scenario.with_changes({"control.target_depth": 1.5}))
+    firm = steady_state(
+        scenario.with_changes(
+            {"control.target_depth": 1.5, "soil.undrained_shear_strength": 8000.0}
+        )
+    )
+    # one run from the soft unit into the firm one (the soil along the track): far from
+    # KP 40 m each side is the steady state in its soil. Measured: 7e-11 before (the
+    # run starts steady), 5e-5 on the station at KP 50 m (5-15 m into the firm unit,
+    # the settling transient), 8e-6 beyond; 0.5 % (the brief's) still catches the wrong
+    # soil either side (13 % apart) or the boundary a station off
+    np.testing.assert_allclose(force[kp <= 30], soft.tow_force, rtol=5e-3)
+    np.testing.assert_allclose(force[kp >= 50], firm.tow_force, rtol=5e-3)
+    # the station at KP 40 m (35-45 m) is half in each soil, and the share biting into
+    # the firmer one overshoots: measured mean 3.7 % below the firm steady state, peak
+    # 4.9 % above it (a tow started steady in each section, as before, has no overshoot)
+    (at,) = np.flatnonzero(kp == 40.0)
+    assert soft.tow_force * 1.02 < force[at] < firm.tow_force
+    assert peak[at] > firm.tow_force * 1.02
+
+
+def test_low_best_high_are_three_tows_in_parallel_as_the_quasi_static_columns(tmp_path):
+    spread = "\n".join(
+        [
+            'parameter = "undrained_shear_strength"',
+            'low = "4 kPa"',
+            'best = "5 kPa"',
+            'high = "6 kPa"',
+        ]
+    )
+    units = unit_table("soft", 0, 40, spread)
+    scenario = load_scenario(_deck(tmp_path, units, 40.0)).with_changes(FAST)
+    quasi_static = assess_route(scenario)
+    dynamic = assess_route_dynamic(scenario, workers=2)  # two worker processes
+    assert list(dynamic["case"].values) == ["low", "best", "high"]
+    assert dynamic.attrs["tow_terminations"] == ["completed"] * 3
+    # each case is its own run: measured within MEASURED of the quasi-static column
+    # (uniform flat section at the set speed); 1 % is the issue's
+    for name in ("tow_force", "share_depth", "speed", "duration"):
+        np.testing.assert_allclose(
+            dynamic[name].values, quasi_static[name].values, rtol=0.01, err_msg=name
+        )
+    deviation = np.abs(dynamic["tow_force"].values / quasi_static["tow_force"].values - 1.0)
+    print(f"largest tow force deviation from the quasi-static columns: {deviation.max():.2e}")
+    force = dynamic["tow_force"].mean("kp").values
+    # 4 and 6 kPa against 5 kPa: the tow force 2.7 % lower and higher (the skid friction
+    # does not change), so the cases' order and spread are the soil's, not the same run's
+    assert force[0] < force[1] * 0.99 and force[2] > force[1] * 1.01
+
+
+def test_a_kp_range_tows_its_stations_only_and_flags_the_rest(tmp_path):
+    units = unit_table("soft", 0, 60)
+    scenario = load_scenario(_deck(tmp_path, units, 60.0)).with_changes(
+        {**FAST, "route.dynamic_kp_range": [20.0, 40.0]}
+    )
+    dynamic = assess_route_dynamic(scenario, cases=("best",), workers=1).sel(case="best")
+    kp = dynamic["kp"].values
+    towed = (kp >= 20.0) & (kp <= 40.0)
+    assert np.isfinite(dynamic["tow_force"].values[towed]).all()
+    assert np.isnan(dynamic["tow_force"].values[~towed]).all()
+    assert (dynamic["flag_not_run"].values == ~towed).all()
+    quasi_static = assess_route(scenario).sel(case="best")
+    np.testing.assert_allclose(
+        dynamic["tow_force"].values[towed], quasi_static["tow_force"].values[towed], rtol=1e-3
+    )
+
+
+def test_a_kp_range_with_no_stations_is_refused_by_name(tmp_path):
+    scenario = load_scenario(_deck(tmp_path, unit_table("soft", 0, 20), 20.0))
+    with pytest.raises(DeckError, match="route.dynamic_kp_range"):
+        assess_route_dynamic(scenario.with_changes({"route.dynamic_kp_range": [50.0, 60.0]}))
 
 
 def test_profile_bed_unrolls_the_seabed_along_the_route(tmp_path):
@@ -87,8 +156,10 @@ def test_profile_bed_unrolls_the_seabed_along_the_route(tmp_path):
     route = f'station_spacing = "10 m"\n{unit_table("soft", 0, 40)}{target_table(0, 40, 1.5)}'
     deck = write_deck(tmp_path, route, seabed='transverse_slope = "1 deg"', length=40.0)
     scenario = load_scenario(deck).with_changes(FAST)
-    plane = assess_route_dynamic(scenario).sel(case="best")
-    profile = assess_route_dynamic(scenario.with_changes({"route.dynamic_bed": "profile"}))
+    plane = assess_route_dynamic(scenario, cases=("best",), workers=1).sel(case="best")
+    profile = assess_route_dynamic(
+        scenario.with_changes({"route.dynamic_bed": "profile"}), cases=("best",), workers=1
+    )
     profile = profile.sel(case="best")
     # measured: tow force 1.2e-4, share depth 5e-4, speed 5e-6 apart (a gridded bed on
     # the Python load path against the compiled plane); tolerance 1e-3 and 2e-3
@@ -108,8 +179,8 @@ def test_a_stop_request_ends_the_tow_cleanly_and_marks_what_was_not_towed(tmp_pa
     scenario = load_scenario(_deck(tmp_path, units, 40.0)).with_changes(FAST)
     stop = StopRequest()
     stop.request(signal.SIGINT)  # as Ctrl-C before the first step
-    data = assess_route_dynamic(scenario, stop=stop)
-    assert data.attrs["section_terminations"] == ["interrupted", "not run"]
+    data = assess_route_dynamic(scenario, stop=stop, cases=("best",), workers=1)
+    assert data.attrs["tow_terminations"] == ["interrupted"]
     assert data.attrs["termination"] == "interrupted"
     best = data.sel(case="best")
     assert best["flag_not_run"].values.all() and np.isnan(best["tow_force"].values).all()
@@ -121,15 +192,16 @@ def test_depth_servo_follows_the_stations_required_depths():
     from ploughsim.route_assessment.dynamic import depth_changes
 
     kp = np.arange(0.0, 31.0, 10.0)
-    (section,) = route_sections(kp, np.zeros(4, int), np.full(4, 1.5))
+    stretch = towed_stretch(kp, None)
     level = SimpleNamespace(required_depth=lambda: np.full(4, 1.5))
-    assert depth_changes(level, section) == {"control.target_depth": 1.5}
+    assert depth_changes(level, stretch, stretch.edges) == {"control.target_depth": 1.5}
     waves = SimpleNamespace(required_depth=lambda: np.array([1.5, 1.7, 1.9, 1.6]))
-    # from each station's first edge (half way from its neighbour) its own depth
-    assert depth_changes(waves, section) == {
+    # from each station's first edge (half way from its neighbour) its own depth, at
+    # the distance towed to it
+    assert depth_changes(waves, stretch, stretch.edges + 0.5) == {
         "control.target_depth": 1.5,
         "control.depth.mode": "closed_loop",
-        "control.depth.target_schedule": [[5.0, 1.7], [15.0, 1.9], [25.0, 1.6]],
+        "control.depth.target_schedule": [[5.5, 1.7], [15.5, 1.9], [25.5, 1.6]],
     }
 
 
@@ -165,12 +237,14 @@ def test_dynamic_command_writes_the_files_with_its_mode(tmp_path, capsys):
     deck = _deck(tmp_path, unit_table("soft", 0, 20), 20.0, 'speed = "1800 m/h"')
     deck.write_text(deck.read_text().replace('speed = "300 m/h"\n', "", 1))
     out = tmp_path / "out"
-    assert main(["route", str(deck), "--mode", "dynamic", "--out", str(out), "--quiet"]) == 0
+    command = ["route", str(deck), "--mode", "dynamic", "--out", str(out), "--quiet"]
+    assert main([*command, "--workers", "1"]) == 0
     assert "(dynamic)" in capsys.readouterr().out
     with xr.open_dataset(out / "route.nc") as data:
         assert data.attrs["mode"] == "dynamic"
-        assert list(data["case"].values) == ["best"]
+        assert list(data["case"].values) == ["low", "best", "high"]
         assert "tow_force_peak" in data and "utilisation_peak" in data
+        assert "steering_force_peak" in data and "cross_track_error" in data
     register = (out / "register.csv").read_text().splitlines()
     assert len(register) == 2 and register[1].startswith("0,20,soft")
     assert (out / "alignment.png").stat().st_size > 0
@@ -180,7 +254,7 @@ def test_dynamic_command_writes_the_files_with_its_mode(tmp_path, capsys):
     "arguments, key",
     [
         (["--realisations", "10"], "--mode"),
-        (["--workers", "2"], "--mode"),
+        (["--scheduler", "tcp://127.0.0.1:1"], "--mode"),
     ],
 )
 def test_dynamic_mode_refuses_monte_carlo_options_by_name(tmp_path, capsys, arguments, key):

@@ -135,3 +135,17 @@ def test_the_compiled_engine_crosses_the_boundary_as_exudyn_does(runs):
     np.testing.assert_allclose(compiled_distance, distance, atol=5e-3)
     assert np.max(np.abs(compiled - exudyn)) / soft < 1e-2
     assert abs(compiled.max() / exudyn.max() - 1.0) < 1e-3
+
+
+def test_a_wedge_mechanics_stretch_is_the_wedge_law_there():
+    # every law may hold a stretch: a wedge-mechanics soil (from the dense-sand preset)
+    # after the calibrated clay; each side the law built from that soil alone
+    wedge = {"preset": "dense-sand", "model": "wedge_mechanics", "strip_count": 8}
+    scenario = _scenario()
+    across = scenario.with_changes({"soil.along_track": [{"start": 5.0, "soil": wedge}]})
+    track = build_plough_model(across).heel_and_share.soil
+    alone = build_plough_model(scenario.with_changes({"soil": wedge})).heel_and_share.soil
+    clay = build_plough_model(scenario).heel_and_share.soil
+    assert track.resistance(1.5, 0.2, distance=4.0) == clay.resistance(1.5, 0.2)
+    assert track.resistance(1.5, 0.2, distance=6.0) == alone.resistance(1.5, 0.2, 6.0)
+    assert not compiled_case(build_plough_model(across))  # the Python load path

@@ -18,7 +18,8 @@ ground along it, for the along-KP assessment of :mod:`ploughsim.route_assessment
     minimum_useful_speed = "50 m/h" # below it the plough ploughs shallower instead
     dol_reference = "mean_seabed"   # or "bedform_troughs": DoL below the lowest bed nearby
     reference_window = "200 m"      # KP window of the mean or trough level
-    dynamic_bed = "plane"           # or "profile": the --mode dynamic run's bed per section
+    dynamic_bed = "plane"           # or "profile": the --mode dynamic tow's bed
+    dynamic_kp_range = ["3.7 km", "4.3 km"]  # the --mode dynamic tow's KPs; default all
     slope_resolution = "1 deg"      # spacing of the solved slope table
     depth_resolution = "0.25 m"     # spacing of the solved depth table
     strength_resolution = 0.1       # spacing of the solved strength table, in ln(multiplier)
@@ -216,6 +217,11 @@ class RouteAssessmentKeys(Section):
         description="bed of a dynamic-mode section: 'plane' of its mean slope along, or "
         "'profile', the deck's seabed sampled along the route (sandwaves, slopes; slower)",
     )
+    dynamic_kp_range: tuple[KP, KP] | None = Field(  # type: ignore[valid-type]
+        default=None,
+        description="[start, end] KP the --mode dynamic tow covers in one run; "
+        "default the whole route [m]",
+    )
     reference_window: quantity("length", gt=0.0, le=1.0e4) = Field(  # type: ignore[valid-type]
         default=200.0, description="KP window of the reference level [m]"
     )
@@ -242,6 +248,13 @@ class RouteAssessmentKeys(Section):
                 raise KeyProblem(
                     f"targets[{index}].start_kp",
                     f"overlaps the target section ending at {before.end_kp:g} m",
+                )
+        if self.dynamic_kp_range is not None:
+            first, last = self.dynamic_kp_range
+            if last <= first:
+                raise KeyProblem(
+                    "dynamic_kp_range",
+                    f"[start, end]: end must be greater than start ({first:g} m), got {last:g} m",
                 )
         return self
 

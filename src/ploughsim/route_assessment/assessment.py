@@ -248,32 +248,69 @@ def assess_route(
 
 
 def assess_route_dynamic(
-    scenario, progress: bool = False, stop=None, problem: RouteProblem | None = None
+    scenario,
+    progress: bool = False,
+    stop=None,
+    problem: RouteProblem | None = None,
+    cases=CASES,
+    workers: int | None = None,
 ) -> xr.Dataset:
-    """Dynamic assessment of the deck's route: the best estimate towed in the time domain
-    section by section (:mod:`ploughsim.route_assessment.dynamic`); see
-    :func:`route_dataset`. Attributes add ``sections``, the terminations of their runs
-    (``"not run"`` after a stop) and ``run_seconds``.
+    """Dynamic assessment of the deck's route: each of ``cases`` (default low, best and
+    high) towed along the route (or ``route.dynamic_kp_range``) in one time-domain run,
+    the cases in parallel on ``workers`` processes
+    (:mod:`ploughsim.route_assessment.dynamic`); see :func:`route_dataset`. The
+    quasi-static assessment is solved first: its station speeds set each run's duration.
+    Attributes add ``sections`` (and their start KPs) over the towed range,
+    ``tow_terminations`` per case (``"not run"`` after a stop), ``tow_engines``,
+    ``towed_kp_range`` and ``run_seconds``.
 
     Raises
     ------
     DeckError
         Naming the key, for route inputs that cannot be used.
     """
-    from ploughsim.route_assessment.dynamic import dynamic_case, tow_route
+    from ploughsim.route_assessment.dynamic import (
+        STEERING_CHANNELS,
+        dynamic_case,
+        interrupted,
+        tow_route,
+    )
+    from ploughsim.route_assessment.sections import route_sections, towed_stretch
 
     problem = problem or prepare_route(scenario)
-    channels, sections, terminations, seconds = tow_route(problem, progress, stop)
-    dataset = route_dataset(
-        problem, {"best": dynamic_case(problem, channels)}, 0, 0.0, mode="dynamic"
+    stretch = towed_stretch(problem.kp, scenario.deck.route.dynamic_kp_range)
+    quasi_static = assess_route(scenario, problem=problem)
+    speeds = {case: quasi_static["speed"].sel(case=case).values for case in cases}
+    channels, terminations, notes, seconds = tow_route(
+        problem, cases, speeds, workers, progress, stop
     )
+    dataset = route_dataset(
+        problem,
+        {case: dynamic_case(problem, channels[case]) for case in cases},
+        0,
+        0.0,
+        mode="dynamic",
+    )
+    for name, (units, long_name) in STEERING_CHANNELS.items():
+        for suffix, described in (("", long_name), ("_peak", f"{long_name}, peak")):
+            dataset[name + suffix] = (
+                ("case", "kp"),
+                np.array([channels[case][name + suffix] for case in cases]),
+                {"units": units, "long_name": described},
+            )
+    part = stretch.stations
+    sections = route_sections(problem.kp[part], problem.ground.unit[part], problem.target[part])
     dataset.attrs.update(
-        # a station no recorded row fell on was not towed (its section stopped early)
+        # a station no recorded row fell on was not towed (outside the range, or the run
+        # stopped early)
         governing_limits=["not_run" if name == "no_steady_state" else name for name in GOVERNING],
+        cases=list(cases),
         sections=len(sections),
-        section_start_kps=[float(problem.kp[section.first]) for section in sections],
-        section_terminations=terminations,
+        section_start_kps=[float(problem.kp[stretch.first + s.first]) for s in sections],
+        towed_kp_range=[float(problem.kp[stretch.first]), float(problem.kp[stretch.last])],
+        tow_terminations=[terminations[case] for case in cases],
+        tow_engines=[notes.get(case, {}).get("engine", "") for case in cases],
         run_seconds=seconds,
-        termination="interrupted" if "interrupted" in terminations else "completed",
+        termination="interrupted" if interrupted(terminations) else "completed",
     )
     return dataset

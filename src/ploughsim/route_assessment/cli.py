@@ -27,13 +27,16 @@ def add_route_command(subparsers) -> argparse.ArgumentParser:
         choices=("quasi-static", "dynamic"),
         default="quasi-static",
         help="quasi-static: a steady solve per station, low/best/high and Monte Carlo; "
-        "dynamic: the best estimate towed in the time domain, section by section",
+        "dynamic: low/best/high each towed along the route in one time-domain run",
     )
     route.add_argument(
         "--realisations", type=int, default=0, help="Monte Carlo realisations (default 0)"
     )
     route.add_argument(
-        "--workers", type=int, help="solve the table on a local Dask cluster of N workers"
+        "--workers",
+        type=int,
+        help="quasi-static: solve the table on a local Dask cluster of N workers; "
+        "dynamic: tow the cases in N processes (default: 3, at most the cores)",
     )
     route.add_argument("--scheduler", help="address of an existing Dask scheduler to run on")
     route.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -59,11 +62,9 @@ def run_route_command(arguments) -> int:
         return _refuse(f"--realisations: must be 0 to 100000, got {arguments.realisations}")
     if arguments.workers is not None and not 1 <= arguments.workers <= 256:
         return _refuse(f"--workers: must be 1 to 256, got {arguments.workers}")
-    if arguments.mode == "dynamic" and (
-        arguments.realisations or arguments.workers is not None or arguments.scheduler
-    ):
+    if arguments.mode == "dynamic" and (arguments.realisations or arguments.scheduler):
         return _refuse(
-            "--mode: dynamic tows the best estimate only; omit --realisations, --workers "
+            "--mode: dynamic tows the low, best and high estimates; omit --realisations "
             "and --scheduler (they belong to --mode quasi-static)"
         )
     if arguments.workers is not None and arguments.scheduler is not None:
@@ -85,7 +86,11 @@ def run_route_command(arguments) -> int:
 
         with stop_on_signals() as stop:
             dataset = assess_route_dynamic(
-                scenario, progress=not arguments.quiet, stop=stop, problem=problem
+                scenario,
+                progress=not arguments.quiet,
+                stop=stop,
+                problem=problem,
+                workers=arguments.workers,
             )
     else:
         dataset = assess_route(
@@ -102,7 +107,7 @@ def run_route_command(arguments) -> int:
     print(f"written to {out}: route.nc, register.csv, summary.json, alignment.png, plan.png")
     if stop is not None and stop.requested:
         print(
-            "stopped: the sections not towed are NaN (route.nc attribute section_terminations)",
+            "stopped: the stations not towed are NaN (route.nc attribute tow_terminations)",
             file=sys.stderr,
         )
         return stop.exit_code

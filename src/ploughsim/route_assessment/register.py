@@ -195,7 +195,7 @@ def summary_text(result: dict) -> str:
         f"{result['title']} ({result['mode']})",
         f"route length {result['route_length_m'] / 1e3:.3f} km, {result['stations']} stations, "
         + (
-            "towed in the time domain section by section"
+            "towed in the time domain, one run per case"
             if result["mode"] == "dynamic"
             else f"{result['solved_nodes']} steady solves"
         ),
