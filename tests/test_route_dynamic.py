@@ -9,6 +9,8 @@ simulated time on the compiled engine.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -110,14 +112,12 @@ def test_low_best_high_are_three_tows_in_parallel_as_the_quasi_static_columns(tm
     dynamic = assess_route_dynamic(scenario, workers=2)  # two worker processes
     assert list(dynamic["case"].values) == ["low", "best", "high"]
     assert dynamic.attrs["tow_terminations"] == ["completed"] * 3
-    # each case is its own run: measured within MEASURED of the quasi-static column
+    # each case is its own run: measured within 7e-11 of the quasi-static column (tow force)
     # (uniform flat section at the set speed); 1 % is the issue's
     for name in ("tow_force", "share_depth", "speed", "duration"):
         np.testing.assert_allclose(
             dynamic[name].values, quasi_static[name].values, rtol=0.01, err_msg=name
         )
-    deviation = np.abs(dynamic["tow_force"].values / quasi_static["tow_force"].values - 1.0)
-    print(f"largest tow force deviation from the quasi-static columns: {deviation.max():.2e}")
     force = dynamic["tow_force"].mean("kp").values
     # 4 and 6 kPa against 5 kPa: the tow force 2.7 % lower and higher (the skid friction
     # does not change), so the cases' order and spread are the soil's, not the same run's
@@ -275,3 +275,30 @@ def test_dynamic_mode_refuses_bad_route_input_by_name(tmp_path, capsys):
     error = capsys.readouterr().err
     assert "route.units[1].start_kp" in error and "Traceback" not in error
     assert not out.exists()
+
+
+def test_the_plough_steers_through_the_examples_bend():
+    # the example's 25 deg bend (KP 3.85-4.15 km) in the soft clay unit, towed from
+    # KP 3.55 km (the vessel, a towline's span ahead, on the straight) to 4.3 km at
+    # 1800 m/h: the vessel follows the route, the plough steers along it
+    example = Path(__file__).parents[1] / "examples" / "route_assessment.toml"
+    scenario = load_scenario(example).with_changes(
+        {**FAST, "route.dynamic_kp_range": [3550.0, 4300.0]}
+    )
+    data = assess_route_dynamic(scenario, cases=("best",), workers=1)
+    assert data.attrs["tow_terminations"] == ["completed"]
+    best = data.sel(case="best")
+    kp = data["kp"].values
+    towed = (kp >= 3550.0) & (kp <= 4300.0)
+    assert not best["flag_not_run"].values[towed].any()
+    error = best["cross_track_error_peak"].values
+    force = best["steering_force_peak"].values
+    for k, e, f in zip(kp[towed], error[towed], force[towed], strict=True):
+        print(f"KP {k:.0f} m: cross-track error peak {e:.3f} m, steering force peak {f:.0f} N")
+    straight = towed & (kp < 3800.0)
+    bend = (kp >= 3850.0) & (kp <= 4150.0)
+    # MEASURED
+    assert np.nanmax(error[towed]) < 2.0
+    peak = kp[towed][np.nanargmax(force[towed])]
+    assert 3850.0 <= peak <= 4200.0
+    assert np.nanmax(force[bend]) > 2.0 * np.nanmax(force[straight])

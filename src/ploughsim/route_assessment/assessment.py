@@ -18,7 +18,7 @@ import xarray as xr
 
 from ploughsim.route_assessment.fields import log_multiplier_field
 from ploughsim.route_assessment.node_solver import solve_nodes_here, solve_nodes_on_dask
-from ploughsim.route_assessment.problem import RouteProblem, prepare_route
+from ploughsim.route_assessment.problem import RouteProblem, prepare_route, stations_of
 from ploughsim.route_assessment.quasi_static import (
     GOVERNING,
     case_log_multiplier,
@@ -279,8 +279,12 @@ def assess_route_dynamic(
 
     problem = problem or prepare_route(scenario)
     stretch = towed_stretch(problem.kp, scenario.deck.route.dynamic_kp_range)
-    quasi_static = assess_route(scenario, problem=problem)
-    speeds = {case: quasi_static["speed"].sel(case=case).values for case in cases}
+    # the quasi-static speeds over the towed stations only (a KP range: its own table)
+    quasi_static = assess_route(scenario, problem=stations_of(problem, stretch.stations))
+    speeds = {}
+    for case in cases:
+        speeds[case] = np.full(problem.station_count, np.nan)
+        speeds[case][stretch.stations] = quasi_static["speed"].sel(case=case).values
     channels, terminations, notes, seconds = tow_route(
         problem, cases, speeds, workers, progress, stop
     )

@@ -27,8 +27,9 @@ along x; :math:`x(k)` the run x of the route at KP :math:`k`):
   changes are in the run too;
 - **plan**: where the route turns more than
   :data:`~ploughsim.route_assessment.run_frame.STRAIGHT_TURN` over the range, the
-  vessel follows the route (``vessel.route``, joined from its start straight ahead of
-  the plough) and the plough's route-following steering controller steers along it
+  vessel follows the route (``vessel.route``; where its start, straight ahead of the
+  plough at the towline's span, is off the route, it joins the route a towline length
+  on) and the plough's route-following steering controller steers along it
   (``control.steering.mode = "route"``, ``route.waypoints``): steering through bends is
   in the run (:func:`plan_changes`); else the tow is straight, with the deck's steering;
 - **vessel** at the set speed with the deck's bollard pull: where the pull cannot hold
@@ -65,6 +66,7 @@ from pathlib import Path
 import numpy as np
 
 from ploughsim.build.plough_model import build_plough_model
+from ploughsim.control.route import Route
 from ploughsim.deck.errors import DeckError
 from ploughsim.deck.loader import Scenario
 from ploughsim.engine.reduced.plough_loads import compiled_case
@@ -183,6 +185,11 @@ def depth_changes(problem: RouteProblem, stretch: RouteStretch, edges: np.ndarra
 TRACK_BEHIND, TRACK_AHEAD, TRACK_SPACING = 100.0, 500.0, 10.0
 
 
+#: Largest distance of the vessel's start from the route for it to follow the route from
+#: there [m] (the vessel's own start check allows 0.5 m).
+VESSEL_ON_ROUTE = 0.25
+
+
 def plan_changes(problem: RouteProblem, stretch: RouteStretch, frame: RunFrame) -> dict:
     """Where the route bends over the range: the vessel on the route and the plough
     steering along it (see the module docstring); else nothing."""
@@ -198,12 +205,15 @@ def plan_changes(problem: RouteProblem, stretch: RouteStretch, frame: RunFrame) 
     x, y = frame.point_of_kp(kps)
     track = [[float(a), float(b)] for a, b in zip(x, y, strict=True)]
     # the vessel starts straight ahead of the plough at the towline's span (about the
-    # towline's length) and joins the route from there, at the first point a towline
-    # length further on
+    # towline's length): on the route where the route runs straight that far, else it
+    # joins the route from there, at the first point a towline length further on
     deck = problem.scenario.deck
     vessel_x = deck.towline.length
-    ahead = [point for point in track if point[0] > vessel_x + deck.towline.length]
-    vessel = [[float(frame.start_x), 0.0], [vessel_x + 1.0, 0.0], *ahead]
+    _, offset, _, _ = Route(np.array(track)).station_and_offset(vessel_x, 0.0)
+    vessel = track
+    if abs(offset) > VESSEL_ON_ROUTE:
+        ahead = [point for point in track if point[0] > vessel_x + deck.towline.length]
+        vessel = [[float(frame.start_x), 0.0], [vessel_x + 1.0, 0.0], *ahead]
     return {
         "vessel.route": vessel,
         "control.steering.mode": "route",
@@ -441,6 +451,7 @@ def tow_route(
                 else speeds[case]
             )
             try:
+                (Path(folder) / case).mkdir()
                 plans[case] = tow_plan(problem, case, Path(folder) / case, case_speeds)
             except (SteadyStateError, DeckError) as error:
                 if isinstance(error, DeckError) and any(
@@ -454,8 +465,6 @@ def tow_route(
         else:
             outcomes = {}
             for case, plan in plans.items():
-                if stop is not None and stop.requested:
-                    break
                 outcomes[case] = run_tow(
                     plan.scenario.canonical_json,
                     str(plan.scenario.source or ""),
@@ -464,6 +473,8 @@ def tow_route(
                     progress,
                     stop,
                 )
+                if stop is not None and stop.requested:
+                    break  # the cases after a stop are not towed
         for case, (reduction, termination, note) in outcomes.items():
             _store(channels[case], towed_stretch(problem.kp, _range(problem)), reduction)
             channels[case]["strength_multiplier"][_stations(problem)] = plans[case].multiplier

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -194,3 +194,23 @@ def slope_flags(problem: RouteProblem) -> tuple[np.ndarray, np.ndarray]:
     along = np.abs(problem.seabed.slope_along) > limits.longitudinal
     across = np.abs(problem.seabed.slope_across) > limits.transverse
     return along, across
+
+
+def stations_of(problem: RouteProblem, part: slice) -> RouteProblem:
+    """The problem on the stations ``part`` only: every per-station array of it, of its
+    seabed and of its ground model sliced (for a quasi-static table over a KP range)."""
+    count = problem.station_count
+
+    def sliced(record):
+        return replace(
+            record,
+            **{
+                item.name: getattr(record, item.name)[part]
+                for item in fields(record)
+                if isinstance(getattr(record, item.name), np.ndarray)
+                and getattr(record, item.name).shape[:1] == (count,)
+            },
+        )
+
+    whole = sliced(problem)
+    return replace(whole, seabed=sliced(problem.seabed), ground=sliced(problem.ground))
