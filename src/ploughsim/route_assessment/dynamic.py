@@ -70,7 +70,6 @@ from ploughsim.control.route import Route
 from ploughsim.deck.errors import DeckError
 from ploughsim.deck.loader import Scenario
 from ploughsim.engine.reduced.plough_loads import compiled_case
-from ploughsim.route_assessment.assessment import CASES
 from ploughsim.route_assessment.node_solver import node_soil
 from ploughsim.route_assessment.problem import RouteProblem, slope_flags
 from ploughsim.route_assessment.quasi_static import (
@@ -422,14 +421,14 @@ def _towed_in_parallel(plans: dict, limits, workers: int, stop) -> dict:
 
 def tow_route(
     problem: RouteProblem,
-    cases=CASES,
+    cases: tuple[str, ...],
     speeds: dict | None = None,
     workers: int | None = None,
     progress: bool = False,
     stop=None,
 ):
-    """Tow each case; returns ({case: station channels}, {case: termination}, notes,
-    seconds).
+    """Tow each of ``cases`` (``"low"``, ``"best"``, ``"high"``); returns ({case: station
+    channels}, {case: termination}, notes, seconds).
 
     ``speeds`` are the quasi-static station speeds per case [m/s] (the duration); default
     the set speed. With ``workers`` above 1 (default: the cases, at most the cores) the
