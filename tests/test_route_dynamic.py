@@ -53,9 +53,11 @@ def test_dynamic_agrees_with_quasi_static_on_a_uniform_flat_section(tmp_path, un
     assert dynamic.attrs["tow_engines"] == ["compiled"]
     best = dynamic.sel(case="best")
     # The 1 %. Measured largest deviations: 7e-11 at the set speed (the run
-    # starts in the steady state the table's node is, and stays there); bollard limited,
-    # speed and duration 2.5e-4, tow force 2e-6 (the run holds the bollard-limited
-    # start's speed, the table's Brent root is to 1e-3 of the set speed). 1 % still
+    # starts in the steady state the table's node is, and stays there; 6.7e-11 in the
+    # one-tow mode); bollard limited, speed and duration 2.5e-4, tow force 2e-6 (measured
+    # on the section-by-section tow this replaced, a run of one section as this one;
+    # the run holds the bollard-limited start's speed, the table's Brent root is to
+    # 1e-3 of the set speed). 1 % still
     # catches rows mapped to the wrong station (the durations), a wrong section soil
     # (8 kPa against 6 kPa is 2 % in force), depth or slope, or a vessel that does not
     # settle (a firm run at 74 tf, started at the set speed and slowing, was 5.5 % off

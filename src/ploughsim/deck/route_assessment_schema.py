@@ -214,8 +214,9 @@ class RouteAssessmentKeys(Section):
     )
     dynamic_bed: Literal["plane", "profile"] = Field(
         default="plane",
-        description="bed of a dynamic-mode section: 'plane' of its mean slope along, or "
-        "'profile', the deck's seabed sampled along the route (sandwaves, slopes; slower)",
+        description="bed of the dynamic-mode tow: 'plane' of the towed range's mean slope "
+        "along, or 'profile', the deck's seabed sampled along the route (sandwaves, slopes; "
+        "slower)",
     )
     dynamic_kp_range: tuple[KP, KP] | None = Field(  # type: ignore[valid-type]
         default=None,
