@@ -295,12 +295,22 @@ def test_the_plough_steers_through_the_examples_bend():
     assert not best["flag_not_run"].values[towed].any()
     error = best["cross_track_error_peak"].values
     force = best["steering_force_peak"].values
-    for k, e, f in zip(kp[towed], error[towed], force[towed], strict=True):
-        print(f"KP {k:.0f} m: cross-track error peak {e:.3f} m, steering force peak {f:.0f} N")
-    straight = towed & (kp < 3800.0)
-    bend = (kp >= 3850.0) & (kp <= 4150.0)
-    # MEASURED
-    assert np.nanmax(error[towed]) < 2.0
+    # Measured (per station: peaks over its rows): the cross-track error 1e-9 m while the
+    # vessel is on the straight (tip before KP 3.59 km), growing to 12.3 m inside the
+    # bend at KP 4.0 km (the towline pulls the plough to the inside once the vessel, a
+    # span ahead, turns; the steering cylinders hold about 60 kN from KP 3.8 to 4.1 km),
+    # back to 0.40 m at KP 4.3 km; the steering force's peak 148 kN at KP 4.12 km, inside
+    # the bend, against at most 25 kN before KP 3.7 km and 4.7 kN from KP 4.25 km on.
+    # The bounds leave some 20-100 % to the measured values and still catch a plough
+    # that does not steer back (error not recovering), steering to the wrong side (an
+    # error that grows on), a route unrolled straight (no steering force) or a bend put
+    # at the wrong KP (the peak elsewhere).
+    before = towed & (kp < 3580.0)
+    assert np.nanmax(error[before]) < 1e-3
+    assert np.nanmax(error[towed]) < 15.0
+    assert error[kp == 4300.0][0] < 1.0
     peak = kp[towed][np.nanargmax(force[towed])]
-    assert 3850.0 <= peak <= 4200.0
-    assert np.nanmax(force[bend]) > 2.0 * np.nanmax(force[straight])
+    assert 3850.0 <= peak <= 4150.0
+    bend = (kp >= 3850.0) & (kp <= 4150.0)
+    assert np.nanmax(force[bend]) > 2.0 * np.nanmax(force[towed & (kp < 3700.0)])
+    assert np.nanmax(force[kp >= 4250.0]) < 0.1 * np.nanmax(force[bend])
