@@ -155,18 +155,23 @@ class LastEvaluations:
 def bulk_loads_apply(model, floor) -> bool:
     """Whether a model's loads can be one compiled user function (:data:`BULK_LOADS`):
     every law compiled and the heel on a cut trench profile. Not with a dynamic (MoorDyn)
-    line: the compiled engine holds its exchanged force in the kernel's line vector, the
-    Exudyn path applies it per element (its user function takes the elastic line's)."""
+    line (the compiled engine holds its exchanged force in the kernel's line vector, the
+    Exudyn path applies it per element: its user function takes the elastic line's) nor
+    with a soil along the track (the compiled engine sets the kernel's soil row from the
+    tip's position before each call, the user function's rows are fixed): those keep the
+    per-element path, whose share law picks the soil at the tip."""
     # imported here: the compiled engine's package imports this module
     from ploughsim.engine.coupled_towline import CoupledDynamicTowline
     from ploughsim.engine.reduced.plough_loads import compiled_case
     from ploughsim.model.trench import TrenchProfile
+    from ploughsim.soil.along_track import AlongTrackShareModel
 
     trench = getattr(floor, "__self__", None)
     return (
         BULK_LOADS
         and isinstance(trench, TrenchProfile)
         and not isinstance(model.towline, CoupledDynamicTowline)
+        and not isinstance(model.heel_and_share.soil, AlongTrackShareModel)
         and compiled_case(model)
     )
 
