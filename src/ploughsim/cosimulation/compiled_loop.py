@@ -163,9 +163,7 @@ def run_compiled_loop(engine: ReducedPlough, recorder: Recorder) -> str | None:
         trench_count = np.array([trench.count], dtype=np.int64)
         checks[-1] = 1.0 if step.ridden_out else 0.0
         count = min(steps - index, CALL_STEPS)
-        if dynamic_line or engine.soil_track is not None:
-            # a soil along the track is set from the tip's position before each call
-            # (ReducedPlough._update_soil_track): at least once every record interval
+        if dynamic_line:
             count = min(count, every - index % every)
         taken, ending = engine.co_simulated_steps(
             index,

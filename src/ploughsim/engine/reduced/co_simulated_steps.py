@@ -61,6 +61,7 @@ from ploughsim.engine.reduced.plough_loads import (
     towline_at_bridle,
 )
 from ploughsim.engine.reduced.row_channels import cylinder_outputs, row_channels, shoe_stop
+from ploughsim.engine.reduced.soil_track import set_soil_row
 from ploughsim.laws.terrain import terrain_point
 from ploughsim.laws.vessel import bollard_speed_law, regular_heave_law
 
@@ -353,6 +354,8 @@ def co_simulated_steps(
         recorded = index % every == 0
         if recorded and row_count[0] == rows.shape[0]:  # Python stores the block
             return taken, ROWS_FULL, current, hinges, pins, elements
+        # an along-track soil's law at the tip (q[0] is the tip's x), as Python sets it
+        set_soil_row(system[9], system[11], system[12], current[0][0])
         kinematics = tree_kinematics(
             current[0], current[1], ancestors, pivot, hinges_local, pins_local
         )

@@ -180,12 +180,15 @@ class ReducedPlough(EngineInputs):
                 law_parameters(model),
                 np.ascontiguousarray(model.heel_and_share.seabed.table, dtype=float),
             )
+            # an along-track soil: its law starts and rows (empty without one), which
+            # the compiled co-simulation reads at every step (soil_track.set_soil_row)
+            self.soil_track = CompiledSoilTrack.of(model.heel_and_share.soil)
+            self._system = (*self._system, *CompiledSoilTrack.arrays(self.soil_track))
             k = self.coefficients
             self._coefficients = np.array([k.alpha_m, k.alpha_f, k.gamma, k.beta])
             # the kept iteration matrix's LU factors, its step and its row interchanges
             self._matrix, self._matrix_step = iteration_storage(COORDINATE_COUNT)
             self.work = np.zeros(5, dtype=np.int64)
-            self.soil_track = CompiledSoilTrack.of(model.heel_and_share.soil)
 
     # ---- equations -------------------------------------------------------------
     def _kinematics(self, q: np.ndarray, rates: np.ndarray):
