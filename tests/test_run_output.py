@@ -354,8 +354,12 @@ def test_run_says_which_files_it_left_alone(tmp_path, capsys):
 
 
 def test_a_stop_request_ends_the_run_and_keeps_its_last_row(onshore):
-    """Stopped between two record times, the run still keeps the last state it built."""
+    """Stopped between two record times, the run still keeps the last state it built.
+
+    On the Python path (every step's co-simulation and row in Python): the fast loops
+    build no rows between recorded instants (the test below)."""
     from ploughsim import simulation
+    from ploughsim.cosimulation import exudyn_loop
 
     stop = StopRequest()
     original = simulation.Recorder._store
@@ -367,11 +371,41 @@ def test_a_stop_request_ends_the_run_and_keeps_its_last_row(onshore):
 
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(simulation.Recorder, "_store", store_then_stop)
+        patch.setattr(exudyn_loop, "ENABLED", False)
         results = ploughsim.simulate(onshore, stop=stop)
     assert results.termination == "interrupted"
     times = results.data.time.values
     assert times[-1] == pytest.approx(0.55) and times[-2] == pytest.approx(0.5)
     assert stop.exit_code == 130
+
+
+def test_a_stop_request_between_rows_of_the_exudyn_fast_loop_ends_the_run_at_once(onshore):
+    """The Exudyn fast loop (compiled co-simulation between recorded instants) sees a stop
+    request before the next step: the run ends there, interrupted, with the rows recorded
+    so far (those of the uninterrupted run), not at the next recorded instant."""
+    from ploughsim.cosimulation import exudyn_loop
+
+    stop = StopRequest()
+    original = exudyn_loop.CompiledBetweenRows.__call__
+    seen = []
+
+    def step_then_stop(self, time):
+        seen.append(time)
+        if time >= 0.55 - 1e-9:
+            stop.request(signal.SIGINT)
+        return original(self, time)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(exudyn_loop.CompiledBetweenRows, "__call__", step_then_stop)
+        results = ploughsim.simulate(onshore, stop=stop)
+    assert results.termination == "interrupted"
+    assert seen[-1] == pytest.approx(0.55)  # no step after the request
+    whole = ploughsim.simulate(onshore).data
+    kept = results.data.time.values
+    assert kept[-1] == pytest.approx(0.5)  # the last recorded instant before 0.55
+    np.testing.assert_array_equal(
+        results.data.tow_force.values, whole.tow_force.values[: kept.size]
+    )
 
 
 def test_a_run_stopped_before_its_first_step_still_writes_a_whole_set(onshore, tmp_path):

@@ -11,10 +11,9 @@ engine's fast path's per-state function,
 :func:`ploughsim.engine.reduced.co_simulated_steps.co_simulate_state`), and the
 recorder (:class:`ploughsim.cosimulation.recorder.Recorder`) takes the recorded instants
 and any state where something happens (a check that fires, the ride-out event, a full
-trench buffer), so events, messages and rows are the Python path's.
-
-What differs from the Python path: a stop request (Ctrl-C) is polled at the recorded
-instants only.
+trench buffer), so events, messages and rows are the Python path's. A stop request
+(Ctrl-C) is polled before every step and handed to the recorder at once, so a stopped
+run keeps the rows the Python path would.
 """
 
 from __future__ import annotations
@@ -81,7 +80,10 @@ class CompiledBetweenRows:
     def __call__(self, time: float) -> bool:
         index = self._index
         self._index += 1
-        if index % self.every == 0:
+        stop = self.recorder.stop
+        if index % self.every == 0 or (stop is not None and stop.requested):
+            # Python takes the recorded instants, and a stop request at once (the
+            # recorder polls it and ends the run as interrupted, as on the Python path)
             self.finish()
             return False
         if not self._live:
