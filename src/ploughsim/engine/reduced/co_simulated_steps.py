@@ -30,7 +30,8 @@ Python path (:mod:`ploughsim.cosimulation.step`, :mod:`ploughsim.cosimulation.re
 6. the vessel's speed for the coming step (:func:`ploughsim.laws.vessel.bollard_speed_law`
    with a bollard-pull drive);
 
-then the engine step (:func:`ploughsim.engine.reduced.compiled_step.advance`). Anything
+then the engine step (:func:`ploughsim.engine.reduced.compiled_step.advance_in`, in one
+workspace for the call: no step allocates its state or the step's arrays). Anything
 that needs more than that (a check that fires, a ride-out event, a new bollard-pull
 episode, a trench buffer that is full, a step that does not converge) stops the call, and
 Python takes that state through its own path, so events, messages and the kept row are
@@ -47,8 +48,8 @@ import math
 import numpy as np
 
 from ploughsim.engine.reduced.compiled import compiled
-from ploughsim.engine.reduced.compiled_step import advance
-from ploughsim.engine.reduced.equations import tree_kinematics
+from ploughsim.engine.reduced.compiled_step import advance_in, step_workspace
+from ploughsim.engine.reduced.equations import kinematics_workspace, tree_kinematics_into
 from ploughsim.engine.reduced.plough_loads import (
     DEPTH_DAMPING,
     HAS_STOPS,
@@ -317,7 +318,8 @@ def co_simulated_steps(
         Depth and steering cylinder commands [m]; the line (``LINE_*``), held fixed.
     state, elements, reactions
         The current state (4, 11), the load kernel's outputs at it and its joint reactions
-        (hinge and pin forces, (2, 2, 3), world axes [N]).
+        (hinge and pin forces, (2, 2, 3), world axes [N]); not changed (the call works on
+        copies).
     first_index, step, count
         The current step's index, the step [s] and the most steps to take.
     coefficients, tolerance, matrix, matrix_step, work
@@ -340,36 +342,70 @@ def co_simulated_steps(
     -------
     tuple
         (steps taken, how it ended (``DONE``, ``PYTHON_STATE``, ``ROWS_FULL``,
-        ``STEP_FAILED``), state, hinge forces, pin forces, elements), the last three of
+        ``STEP_FAILED``), state, hinge forces, pin forces, elements), the last four of
         the last accepted step.
     """
+    current = state.copy()
+    joints = reactions.copy()
+    current_elements = elements.copy()
+    taken, ending = co_simulated_steps_in(
+        system, trench_columns, trench_count, trench_slope, commands, line, current,
+        current_elements, joints, first_index, step, count, coefficients, tolerance,
+        matrix, matrix_step, work, vessel, works, last_powers, last_power_time, checks,
+        rows, row_count, every, held, route, steps_workspace(system),
+    )  # fmt: skip
+    return taken, ending, current, joints[0], joints[1], current_elements
+
+
+@compiled
+def steps_workspace(system):
+    """The arrays :func:`co_simulated_steps_in` reuses from step to step: the engine step's
+    workspace (:func:`~ploughsim.engine.reduced.compiled_step.step_workspace`), the
+    kinematics at the current state (:func:`~ploughsim.engine.reduced.equations.
+    kinematics_workspace`), the vessel's states over the step (4, 3) and the step's time
+    and size (2,)."""
+    return step_workspace(system), kinematics_workspace(), np.empty((4, 3)), np.empty(2)
+
+
+@compiled
+def co_simulated_steps_in(
+    system, trench_columns, trench_count, trench_slope, commands, line, state, elements,
+    reactions, first_index, step, count, coefficients, tolerance, matrix, matrix_step, work,
+    vessel, works, last_powers, last_power_time, checks, rows, row_count, every, held, route,
+    workspace,
+):  # fmt: skip
+    """:func:`co_simulated_steps` in place: ``state``, ``elements`` and ``reactions`` are
+    moved on to the last accepted step, and every step is taken in ``workspace``
+    (:func:`steps_workspace`), so that no step allocates its state, reactions, elements,
+    kinematics or the engine step's workspace. Returns (steps taken, how it ended).
+    """
     ancestors, pivot, hinges_local, pins_local = system[0], system[1], system[2], system[3]
-    hinges = reactions[0].copy()
-    pins = reactions[1].copy()
-    current = state
+    step_arrays, kinematics, vessel_states, times = workspace
+    _, _, next_state, next_hinges, next_pins = step_arrays
+    next_elements = step_arrays[0][3]
+    hinges, pins = reactions[0], reactions[1]
     for taken in range(count):
         index = first_index + taken
         time = index * step
         recorded = index % every == 0
         if recorded and row_count[0] == rows.shape[0]:  # Python stores the block
-            return taken, ROWS_FULL, current, hinges, pins, elements
-        kinematics = tree_kinematics(
-            current[0], current[1], ancestors, pivot, hinges_local, pins_local
+            return taken, ROWS_FULL
+        tree_kinematics_into(
+            state[0], state[1], ancestors, pivot, hinges_local, pins_local, kinematics
         )
         taken_up, vessel_position, vessel_velocity = co_simulate_state(
-            system, trench_columns, trench_count, commands, line, kinematics, elements,
+            system, trench_columns, trench_count, commands, line, kinematics[:6], elements,
             vessel, works, last_powers, last_power_time, checks, time, step,
         )  # fmt: skip
         if not taken_up:
-            return taken, PYTHON_STATE, current, hinges, pins, elements
+            return taken, PYTHON_STATE
         if recorded:
             row_channels(
-                system, commands, line, kinematics, elements, hinges, pins,
+                system, commands, line, kinematics[:6], elements, hinges, pins,
                 vessel_position, vessel_velocity, time, works, held, route,
                 rows[row_count[0]],
             )  # fmt: skip
             row_count[0] += 1
-        vessel_states = np.empty((4, 3))
         vessel_states[0] = vessel_position
         vessel_states[1, 0], vessel_states[1, 1] = vessel[SPEED], 0.0
         vessel_states[1, 2] = vessel_velocity[2]
@@ -384,30 +420,22 @@ def co_simulated_steps(
             )
             vessel_states[2, 2] += rise
             vessel_states[3, 2] += rate
+        times[0], times[1] = time, step
+        # the trench count as this step sees it (co_simulate_state may have added one)
         inputs = (
-            trench_columns,
-            trench_count[0],
-            trench_slope,
-            commands,
-            line,
-            vessel_states,
-            np.array([time, step]),
-        )
-        converged, advanced, new_hinges, new_pins, new_elements = advance(
-            system,
-            inputs,
-            current,
-            time,
-            step,
-            coefficients,
-            tolerance,
-            matrix,
-            matrix_step,
-            work,
-        )
+            trench_columns, trench_count[0], trench_slope, commands, line, vessel_states,
+            times,
+        )  # fmt: skip
+        converged = advance_in(
+            system, inputs, state, time, step, coefficients, tolerance, matrix,
+            matrix_step, work, step_arrays,
+        )  # fmt: skip
         if not converged:
             if recorded:  # Python records this state again, its row included
                 row_count[0] -= 1
-            return taken, STEP_FAILED, current, hinges, pins, elements
-        current, hinges, pins, elements = advanced, new_hinges, new_pins, new_elements
-    return count, DONE, current, hinges, pins, elements
+            return taken, STEP_FAILED
+        state[:] = next_state
+        hinges[:] = next_hinges
+        pins[:] = next_pins
+        elements[:] = next_elements
+    return count, DONE

@@ -39,11 +39,12 @@ from ploughsim.engine.reduced.co_simulated_steps import (
     STATION,
     STATION_TIME,
     _needs_python,
-    co_simulated_steps,
+    co_simulated_steps_in,
+    steps_workspace,
 )
 from ploughsim.engine.reduced.co_simulated_steps import HEIGHT as TRACK_HEIGHT
 from ploughsim.engine.reduced.compiled import compiled
-from ploughsim.engine.reduced.equations import tree_kinematics
+from ploughsim.engine.reduced.equations import tree_kinematics_into
 from ploughsim.engine.reduced.plough_loads import LINE_FORCE, LINE_START_FORCE, bridle_motion
 
 #: How :func:`dynamic_line_steps` ended beyond co_simulated_steps' endings (``DONE``...
@@ -121,23 +122,33 @@ def dynamic_line_steps(
     """
     ancestors, pivot, hinges_local, pins_local = system[0], system[1], system[2], system[3]
     x_column = trench_columns[0]
-    joints = reactions.copy()  # the reactions of the last accepted step
+    # the state, reactions and elements of the last accepted step, moved on in place by
+    # co_simulated_steps_in in one workspace for the call
+    current = state.copy()
+    joints = reactions.copy()
     hinges, pins = joints[0], joints[1]
-    current = state
+    current_elements = elements.copy()
+    workspace = steps_workspace(system)
+    kinematics = workspace[1]
     exchange[SCRATCH, 2] = -1.0
     for taken in range(count):
         time = (first_index + taken) * step
-        positions, rotations, _, velocities, angular_velocities, _ = tree_kinematics(
-            current[0], current[1], ancestors, pivot, hinges_local, pins_local
+        tree_kinematics_into(
+            current[0], current[1], ancestors, pivot, hinges_local, pins_local, kinematics
         )
+        positions, rotations, _, velocities, angular_velocities, _, _, _ = kinematics
         # the co-simulation's own tests of this state, before the line moves on; a
         # recorded instant is Python's too (the row's touchdown and vessel-end force are
         # read off MoorDyn's nodes and end forces there)
         stations = trench_count[0]
         full = stations == x_column.shape[0] and positions[0, 0] > x_column[stations - 1]
         recorded = (first_index + taken) % every == 0
-        if recorded or full or _needs_python(positions, rotations, velocities, elements, checks):
-            return taken, PYTHON_STATE, current, hinges, pins, elements
+        if (
+            recorded
+            or full
+            or _needs_python(positions, rotations, velocities, current_elements, checks)
+        ):
+            return taken, PYTHON_STATE, current, hinges, pins, current_elements
         bridle, bridle_velocity = bridle_motion(
             positions[0], rotations[0], velocities[0], angular_velocities[0], tow_point
         )
@@ -162,43 +173,19 @@ def dynamic_line_steps(
         )
         if status != 0:
             exchange[SCRATCH, 0] = status
-            return taken, MOORDYN_FAILED, current, hinges, pins, elements
+            return taken, MOORDYN_FAILED, current, hinges, pins, current_elements
         exchange[SCRATCH, 2] = time
         for axis in range(3):
             line[LINE_START_FORCE + axis] = line[LINE_FORCE + axis]
             line[LINE_FORCE + axis] = exchange[FORCES, axis]
-        stepped, ending, advanced, new_hinges, new_pins, new_elements = co_simulated_steps(
-            system,
-            trench_columns,
-            trench_count,
-            trench_slope,
-            commands,
-            line,
-            current,
-            elements,
-            joints,
-            first_index + taken,
-            step,
-            1,
-            coefficients,
-            tolerance,
-            matrix,
-            matrix_step,
-            work,
-            vessel,
-            works,
-            last_powers,
-            last_power_time,
-            checks,
-            rows,
-            row_count,
-            every,
-            held,
-            route,
-        )
-        if stepped == 1:
-            current, elements = advanced, new_elements
-            joints[0], joints[1] = new_hinges, new_pins
+        # the kinematics are computed again there, into the same workspace: the values
+        # read above are not needed after this call
+        stepped, ending = co_simulated_steps_in(
+            system, trench_columns, trench_count, trench_slope, commands, line, current,
+            current_elements, joints, first_index + taken, step, 1, coefficients, tolerance, matrix,
+            matrix_step, work, vessel, works, last_powers, last_power_time, checks, rows,
+            row_count, every, held, route, workspace,
+        )  # fmt: skip
         if ending != DONE:
-            return taken + stepped, ending, current, hinges, pins, elements
-    return count, DONE, current, hinges, pins, elements
+            return taken + stepped, ending, current, hinges, pins, current_elements
+    return count, DONE, current, hinges, pins, current_elements
