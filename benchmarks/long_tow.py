@@ -104,8 +104,11 @@ def short_runs() -> None:
                 f"{60 / timings.advance:.0f}x, Python {100 * (1 - timings.advance / wall):.0f} %"
             )
     for _ in range(2):
-        floor = compiled_floor(engines[-1], 3000)
-        print(f"floor (3000 steps in one compiled call): {floor:.3f} s {60 / floor:.0f}x")
+        floor, floor_cpu, _ = compiled_floor(engines[-1], 3000)  # wall, CPU, counters
+        print(
+            f"floor (3000 steps in one compiled call): {floor:.3f} s {60 / floor:.0f}x "
+            f"(CPU time {floor_cpu:.3f} s)"
+        )
     print(load())
 
 
