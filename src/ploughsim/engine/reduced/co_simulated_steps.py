@@ -59,9 +59,10 @@ from ploughsim.engine.reduced.plough_loads import (
     STEERING_DAMPING,
     bridle_motion,
     held_line,
+    shoe_stop,
     towline_at_bridle,
 )
-from ploughsim.engine.reduced.row_channels import cylinder_outputs, row_channels, shoe_stop
+from ploughsim.engine.reduced.row_channels import cylinder_outputs, row_channels
 from ploughsim.engine.reduced.soil_track import set_soil_row
 from ploughsim.laws.terrain import terrain_point
 from ploughsim.laws.vessel import bollard_speed_law, regular_heave_law

@@ -361,6 +361,35 @@ def plough_loads(
 
 
 @compiled_inline
+def shoe_stop(rotations, angular_velocities, side, laws):
+    """A shoe's pitch on its pin [rad] and its stops' (torque, stored energy, damping power)
+    (the load kernel, the rows and the energy audit call this one function)."""
+    arm, shoe = 2 + side, 4 + side
+    # the pitch from (R_arm^T R_shoe)[0, 2] and [0, 0], as shoe_pitch() takes it
+    sine = cosine = 0.0
+    for row in range(3):
+        sine += rotations[arm, row, 0] * rotations[shoe, row, 2]
+        cosine += rotations[arm, row, 0] * rotations[shoe, row, 0]
+    pitch = math.atan2(sine, cosine)
+    if laws[HAS_STOPS] == 0.0:
+        return pitch, 0.0, 0.0, 0.0
+    rate = 0.0
+    for axis in range(3):
+        rate += (angular_velocities[shoe, axis] - angular_velocities[arm, axis]) * (
+            rotations[arm, axis, 1]
+        )
+    torque, stored, damping = pitch_stop_law(
+        pitch,
+        rate,
+        laws[STOP_MINIMUM],
+        laws[STOP_MAXIMUM],
+        laws[STOP_STIFFNESS],
+        laws[STOP_DAMPING],
+    )
+    return pitch, torque, stored, damping
+
+
+@compiled_inline
 def plough_loads_into(
     positions,
     rotations,
@@ -421,25 +450,7 @@ def plough_loads_into(
         for index in range(ELEMENT_OUTPUTS):
             elements[side, index] = out[index]
         if laws[HAS_STOPS] != 0.0:
-            # the pitch from (R_arm^T R_shoe)[0, 2] and [0, 0], as shoe_pitch() takes it
-            sine = cosine = 0.0
-            for row in range(3):
-                sine += rotations[arm, row, 0] * rotations[shoe, row, 2]
-                cosine += rotations[arm, row, 0] * rotations[shoe, row, 0]
-            pitch = math.atan2(sine, cosine)
-            rate = 0.0
-            for axis in range(3):
-                rate += (angular_velocities[shoe, axis] - angular_velocities[arm, axis]) * (
-                    rotations[arm, axis, 1]
-                )
-            stop_torque = pitch_stop_law(
-                pitch,
-                rate,
-                laws[STOP_MINIMUM],
-                laws[STOP_MAXIMUM],
-                laws[STOP_STIFFNESS],
-                laws[STOP_DAMPING],
-            )[0]
+            stop_torque = shoe_stop(rotations, angular_velocities, side, laws)[1]
             for axis in range(3):
                 torque[shoe, axis] += stop_torque * rotations[arm, axis, 1]
                 torque[arm, axis] -= stop_torque * rotations[arm, axis, 1]

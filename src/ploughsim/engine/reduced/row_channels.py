@@ -48,14 +48,10 @@ from ploughsim.engine.reduced.plough_loads import (
     SHARE_ROW,
     STEERING_DAMPING,
     STEERING_STIFFNESS,
-    STOP_DAMPING,
-    STOP_MAXIMUM,
-    STOP_MINIMUM,
-    STOP_STIFFNESS,
+    shoe_stop,
     towline_at_bridle,
 )
 from ploughsim.laws.mechanism import mechanical_energy_law, two_pin_cylinder
-from ploughsim.laws.stops import pitch_stop_law
 
 #: The row's channels: (output-table name, number of values), in the vector's order.
 ROW_LAYOUT: tuple[tuple[str, int], ...] = (
@@ -235,33 +231,6 @@ def cylinder_outputs(positions, rotations, velocities, angular_velocities, array
         )  # fmt: skip
         outputs[2 + side, 0], outputs[2 + side, 1], outputs[2 + side, 2] = thrust, length, rate
     return outputs
-
-
-@compiled
-def shoe_stop(rotations, angular_velocities, side, laws):
-    """A shoe's pitch on its pin [rad] and its stops' (torque, stored energy, damping power)."""
-    arm, shoe = 2 + side, 4 + side
-    sine = cosine = 0.0
-    for row in range(3):
-        sine += rotations[arm, row, 0] * rotations[shoe, row, 2]
-        cosine += rotations[arm, row, 0] * rotations[shoe, row, 0]
-    pitch = math.atan2(sine, cosine)
-    if laws[HAS_STOPS] == 0.0:
-        return pitch, 0.0, 0.0, 0.0
-    rate = 0.0
-    for axis in range(3):
-        rate += (angular_velocities[shoe, axis] - angular_velocities[arm, axis]) * (
-            rotations[arm, axis, 1]
-        )
-    torque, stored, damping = pitch_stop_law(
-        pitch,
-        rate,
-        laws[STOP_MINIMUM],
-        laws[STOP_MAXIMUM],
-        laws[STOP_STIFFNESS],
-        laws[STOP_DAMPING],
-    )
-    return pitch, torque, stored, damping
 
 
 @compiled
